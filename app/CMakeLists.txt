@@ -1,0 +1,10 @@
+# valvesim_app: CLI subcommands and output writers; the valvesim executable is main.cpp.
+file(GLOB VALVESIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM VALVESIM_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(valvesim_app STATIC ${VALVESIM_APP_SOURCES})
+target_link_libraries(valvesim_app PUBLIC valvesim_core valvesim_scenarios valvesim_sim
+                      valvesim_vision nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_definitions(valvesim_app PUBLIC VALVESIM_VERSION="${PROJECT_VERSION}"
+                           VALVESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(valvesim main.cpp)
+target_link_libraries(valvesim PRIVATE valvesim_app)

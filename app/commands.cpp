@@ -1,0 +1,130 @@
+#include "app/commands.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "app/atomic_file.hpp"
+#include "app/run_outputs.hpp"
+#include "scenarios/scenario_io.hpp"
+#include "sim/simulation.hpp"
+
+namespace valvesim {
+namespace {
+
+namespace fs = std::filesystem;
+
+class SteadyClock final : public WallClock {
+ public:
+  double Seconds() override {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+};
+
+LoadOptions MakeLoadOptions(const std::vector<std::string>& overrides,
+                            std::optional<std::uint64_t> seed) {
+  LoadOptions o;
+  o.data_dir = DataDir();
+  o.overrides = overrides;
+  if (seed) {
+    o.override_seed = true;
+    o.seed = *seed;
+  }
+  return o;
+}
+
+void PrintSummary(const RunSummary& s, const TimingReport& t, const fs::path& dir,
+                  std::ostream& out) {
+  auto opt = [](const std::optional<double>& v) { return v ? FormatDouble(*v) : std::string("-"); };
+  out << "valvesim: " << (s.success ? "SUCCESS" : "FAILED") << " (" << s.outcome << ": "
+      << s.reason << ")\n"
+      << "  sim time          " << FormatDouble(s.sim_time_s) << " s in "
+      << FormatDouble(std::round(t.wall_s * 1000.0) / 1000.0) << " s wall (real-time factor "
+      << FormatDouble(std::round(t.sim_s / std::max(t.wall_s, 1e-9) * 10.0) / 10.0) << ")\n"
+      << "  time to grasp     " << opt(s.time_to_grasp_s) << " s\n"
+      << "  grasp error       " << opt(s.grasp_position_error_m) << " m, "
+      << opt(s.grasp_orientation_error_deg) << " deg\n"
+      << "  valve turned      " << opt(s.valve_turned_deg) << " deg\n"
+      << "  vehicle excursion " << opt(s.vehicle_excursion_m) << " m\n"
+      << "  outputs in        " << dir.string() << "\n";
+}
+
+}  // namespace
+
+fs::path DataDir() {
+  if (const char* env = std::getenv("VALVESIM_DATA_DIR"); env && *env) return fs::path(env);
+  return fs::path(VALVESIM_SOURCE_DIR);
+}
+
+int RunCommand(const RunOptions& options, std::ostream& out) {
+  SteadyClock clock;
+  const double t_start = clock.Seconds();
+  const fs::path file =
+      options.scenario.empty() ? DataDir() / "scenarios" / "nominal.json" : options.scenario;
+  const Scenario scenario = LoadScenarioFile(file, MakeLoadOptions(options.overrides, options.seed));
+
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec || !fs::is_directory(options.out_dir)) {
+    throw UsageError("cannot create the output folder " + options.out_dir.string() + ": " +
+                     ec.message());
+  }
+
+  RunRecorder recorder(options.out_dir, scenario.output.trajectory_csv);
+  Simulation sim(scenario, {.observer = &recorder, .clock = &clock});
+  const double t_loop = clock.Seconds();
+  const bool show_progress = options.progress && ::isatty(STDERR_FILENO);
+  const std::int64_t report_every = std::max<std::int64_t>(1, std::llround(1.0 / scenario.sim.physics_dt_s));
+  while (sim.Step()) {
+    if (show_progress && sim.step_index() % report_every == 0) {
+      std::fprintf(stderr, "\r  t = %6.1f / %.1f s", sim.time_s(), scenario.sim.duration_s);
+    }
+  }
+  if (show_progress) std::fprintf(stderr, "\r%40s\r", "");
+  const RunSummary& summary = sim.summary();
+
+  TimingReport timing;
+  timing.wall_s = clock.Seconds() - t_start;
+  timing.setup_s = t_loop - t_start;
+  timing.sim_s = summary.sim_time_s;
+  timing.stage_seconds = sim.stage_seconds();
+
+  // Publish: streams first, then the small files; each one atomically.
+  recorder.Commit();
+  WriteFileAtomic(options.out_dir / "scenario.resolved.json", ScenarioToJson(scenario).dump(2) + "\n");
+  WriteFileAtomic(options.out_dir / "metrics.json", SummaryToJson(summary).dump(2) + "\n");
+  WriteFileAtomic(options.out_dir / "timing.json", TimingToJson(timing).dump(2) + "\n");
+  PrintSummary(summary, timing, options.out_dir, out);
+  return summary.success ? kExitSuccess : kExitTaskFailed;
+}
+
+int ValidateCommand(const std::vector<fs::path>& files, const std::vector<std::string>& overrides,
+                    std::ostream& out) {
+  int rc = kExitSuccess;
+  for (const auto& file : files) {
+    try {
+      LoadScenarioFile(file, MakeLoadOptions(overrides, std::nullopt));
+      out << file.string() << ": ok\n";
+    } catch (const ScenarioError& e) {
+      out << e.what() << "\n";
+      rc = kExitBadInput;
+    }
+  }
+  return rc;
+}
+
+int SchemaCommand(const fs::path& out_file, std::ostream& out) {
+  const std::string text = ScenarioJsonSchema().dump(2) + "\n";
+  if (out_file.empty()) {
+    out << text;
+  } else {
+    WriteFileAtomic(out_file, text);
+  }
+  return kExitSuccess;
+}
+
+}  // namespace valvesim

@@ -1,0 +1,58 @@
+// valvesim: the command-line interface. Parses arguments (CLI11), dispatches to app/commands,
+// and maps errors to exit codes: 0 success, 1 task failed, 2 bad input, 3 internal error.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "scenarios/scenario_io.hpp"
+
+int main(int argc, char** argv) {
+  using namespace valvesim;
+  CLI::App app{"valvesim: deterministic batch simulator of learned AUV valve turning"};
+  app.set_version_flag("--version", std::string("valvesim ") + VALVESIM_VERSION);
+  app.require_subcommand(1);
+
+  RunOptions run;
+  std::string seed_text;
+  auto* run_cmd = app.add_subcommand("run", "Run a scenario and write its outputs");
+  run_cmd->add_option("scenario", run.scenario, "Scenario file (default: scenarios/nominal.json)");
+  run_cmd->add_option("-o,--out", run.out_dir, "Output folder")->capture_default_str();
+  run_cmd->add_option("--seed", run.seed, "Override the scenario's seed");
+  run_cmd->add_option("--set", run.overrides,
+                      "Override a field: json/pointer=value (repeatable), e.g. "
+                      "--set vehicle/mass_kg=100 --set camera/mode=model");
+  run_cmd->add_flag("!--no-progress", run.progress, "No progress line on stderr");
+
+  std::vector<std::filesystem::path> validate_files;
+  std::vector<std::string> validate_overrides;
+  auto* validate_cmd = app.add_subcommand("validate", "Check scenario files; print ok or every error");
+  validate_cmd->add_option("scenarios", validate_files, "Scenario files")->required();
+  validate_cmd->add_option("--set", validate_overrides, "Override a field as in run");
+
+  std::filesystem::path schema_out;
+  auto* schema_cmd = app.add_subcommand("schema", "Print the JSON Schema of the scenario format");
+  schema_cmd->add_option("-o,--out", schema_out, "Write it to this file instead");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitSuccess : kExitBadInput;
+  }
+
+  try {
+    if (*run_cmd) return RunCommand(run, std::cout);
+    if (*validate_cmd) return ValidateCommand(validate_files, validate_overrides, std::cout);
+    if (*schema_cmd) return SchemaCommand(schema_out, std::cout);
+  } catch (const ScenarioError& e) {
+    std::cerr << "valvesim: bad input:\n" << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const UsageError& e) {
+    std::cerr << "valvesim: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "valvesim: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  return kExitInternal;
+}

@@ -1,0 +1,87 @@
+#pragma once
+// Arm parameters: the ECA (CSIP) 5E Micro, 4 revolute joints + a two-jaw gripper, as in the
+// PANDORA-era UWSim model. One source of truth for the kinematics (core/) and the multibody
+// (sim/). Frames: A is the arm base, fixed in B at mount_position_B_m with R_BA = I. At zero
+// joint angles every link frame is parallel to A; each joint's origin is offset from the
+// previous one by the *_offset_m vector, expressed in the previous link's frame:
+//   slew      about z, at A's origin
+//   elevation about y, at elevation_offset_m in the slew link
+//   elbow     about y, at elbow_offset_m in the upper-arm link
+//   roll      about z, at roll_offset_m in the forearm link
+//   E (tool centre point between the jaws) at tool_offset_m in the wrist link; z_E = approach.
+#include <string>
+
+#include "core/frames.hpp"
+#include "core/serialize.hpp"
+
+namespace valvesim {
+
+struct JointParams {
+  double min_rad = -kPi;
+  double max_rad = kPi;
+  bool continuous = false;         // no limits (the roll joint)
+  double max_speed_rad_s = 0.73;   // motor speed limit
+  double max_torque_Nm = 40.0;     // motor torque limit
+  double link_mass_kg = 1.0;       // mass of the link this joint moves (in water: use wet mass)
+  double initial_rad = 0.0;        // joint angle at t = 0
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("min_rad", &min_rad, {.doc = "lower joint limit, rad"});
+    a->Visit("max_rad", &max_rad, {.doc = "upper joint limit, rad"});
+    a->Visit("continuous", &continuous, {.doc = "joint without limits"});
+    a->Visit("max_speed_rad_s", &max_speed_rad_s,
+             {.doc = "joint speed limit, rad/s", .min = 0.0, .exclusive_min = true});
+    a->Visit("max_torque_Nm", &max_torque_Nm,
+             {.doc = "motor torque limit, N m", .min = 0.0, .exclusive_min = true});
+    a->Visit("link_mass_kg", &link_mass_kg,
+             {.doc = "mass of the link moved by this joint, kg", .min = 0.0, .exclusive_min = true});
+    a->Visit("initial_rad", &initial_rad, {.doc = "joint angle at t = 0, rad"});
+  }
+};
+
+struct GripperParams {
+  double open_width_m = 0.06;     // distance between jaws when open
+  double closed_width_m = 0.01;   // distance between jaws when fully closed (on nothing)
+  double close_time_s = 1.0;      // open -> closed
+  double jaw_length_m = 0.05;     // along z_E
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("open_width_m", &open_width_m, {.doc = "jaw gap when open, m", .min = 0.0});
+    a->Visit("closed_width_m", &closed_width_m, {.doc = "jaw gap when closed, m", .min = 0.0});
+    a->Visit("close_time_s", &close_time_s, {.doc = "time to close fully, s", .min = 0.0});
+    a->Visit("jaw_length_m", &jaw_length_m, {.doc = "jaw length along z_E, m", .min = 0.0});
+  }
+};
+
+struct ArmParams {
+  Vec3 mount_position_B_m = Vec3(0.74, -0.011, 0.3856);
+  Vec3 elevation_offset_m = Vec3(0.1065, 0.0, 0.0);
+  Vec3 elbow_offset_m = Vec3(0.23332, 0.0, 0.0);
+  Vec3 roll_offset_m = Vec3(0.103, 0.0, 0.201);
+  Vec3 tool_offset_m = Vec3(0.0, 0.0, 0.05);
+  JointParams slew{.min_rad = -0.43, .max_rad = 1.54, .link_mass_kg = 1.5};
+  JointParams elevation{.min_rad = -0.1, .max_rad = 1.45, .link_mass_kg = 2.0};
+  JointParams elbow{.min_rad = -1.22, .max_rad = 0.645, .link_mass_kg = 1.5};
+  JointParams roll{.continuous = true, .link_mass_kg = 1.0};
+  GripperParams gripper;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("mount_position_B_m", &mount_position_B_m, {.doc = "arm base in the body frame, m"});
+    a->Visit("elevation_offset_m", &elevation_offset_m,
+             {.doc = "elevation joint origin in the slew link, m"});
+    a->Visit("elbow_offset_m", &elbow_offset_m, {.doc = "elbow joint origin in the upper arm, m"});
+    a->Visit("roll_offset_m", &roll_offset_m, {.doc = "roll joint origin in the forearm, m"});
+    a->Visit("tool_offset_m", &tool_offset_m,
+             {.doc = "tool centre point (E) in the wrist link, m"});
+    a->Visit("slew", &slew, {.doc = "joint 1, about z"});
+    a->Visit("elevation", &elevation, {.doc = "joint 2, about y"});
+    a->Visit("elbow", &elbow, {.doc = "joint 3, about y"});
+    a->Visit("roll", &roll, {.doc = "joint 4, about z (wrist roll)"});
+    a->Visit("gripper", &gripper, {.doc = "two-jaw gripper"});
+  }
+};
+
+}  // namespace valvesim

@@ -1,0 +1,63 @@
+#pragma once
+// The forward camera: pinhole intrinsics (exact: the renderer builds its projection from them)
+// and the mount on the vehicle. Camera frame C is OpenCV's (x right, y down, z forward).
+#include <string>
+
+#include "core/frames.hpp"
+#include "core/serialize.hpp"
+
+namespace valvesim {
+
+struct CameraParams {
+  // "render": OSMesa image + vision pipeline; "model": detections drawn from a noise model of
+  // the true relative pose (fast sweeps, no pixels); "off": no camera at all.
+  std::string mode = "render";
+  double rate_hz = 10.0;
+  int width_px = 640;
+  int height_px = 480;
+  double fx_px = 515.97;
+  double fy_px = 514.68;
+  double cx_px = 320.0;
+  double cy_px = 240.0;
+  Vec3 mount_position_B_m = Vec3(0.6, 0.0, 0.2);   // optical centre in B
+  double tilt_down_deg = 15.0;                    // optical axis below x_B
+  double near_m = 0.05;
+  double far_m = 30.0;
+  double image_noise_std = 0.0;     // seeded Gaussian noise on 8-bit intensities
+  double blur_sigma_px = 0.0;       // Gaussian blur (0 = none)
+  // Noise of the "model" mode's detections (relative panel position and yaw).
+  double model_position_noise_m = 0.01;
+  double model_yaw_noise_deg = 1.0;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("mode", &mode,
+             {.doc = "render (OSMesa + vision), model (noisy true pose, no pixels) or off",
+              .one_of = {"render", "model", "off"}});
+    a->Visit("rate_hz", &rate_hz, {.doc = "frame rate, Hz", .min = 0.0, .exclusive_min = true});
+    a->Visit("width_px", &width_px, {.doc = "image width, px", .min = 16, .max = 4096});
+    a->Visit("height_px", &height_px, {.doc = "image height, px", .min = 16, .max = 4096});
+    a->Visit("fx_px", &fx_px, {.doc = "focal length x, px", .min = 1.0});
+    a->Visit("fy_px", &fy_px, {.doc = "focal length y, px", .min = 1.0});
+    a->Visit("cx_px", &cx_px, {.doc = "principal point x, px"});
+    a->Visit("cy_px", &cy_px, {.doc = "principal point y, px"});
+    a->Visit("mount_position_B_m", &mount_position_B_m, {.doc = "optical centre in B, m"});
+    a->Visit("tilt_down_deg", &tilt_down_deg,
+             {.doc = "optical axis pitched below x_B, deg", .min = -90.0, .max = 90.0});
+    a->Visit("near_m", &near_m, {.doc = "near clipping plane, m", .min = 0.001});
+    a->Visit("far_m", &far_m, {.doc = "far clipping plane, m", .min = 0.1});
+    a->Visit("image_noise_std", &image_noise_std,
+             {.doc = "Gaussian noise std on 8-bit intensities", .min = 0.0, .max = 128.0});
+    a->Visit("blur_sigma_px", &blur_sigma_px, {.doc = "Gaussian blur sigma, px", .min = 0.0});
+    a->Visit("model_position_noise_m", &model_position_noise_m,
+             {.doc = "model mode: panel position noise std, m", .min = 0.0});
+    a->Visit("model_yaw_noise_deg", &model_yaw_noise_deg,
+             {.doc = "model mode: panel yaw noise std, deg", .min = 0.0});
+  }
+
+  /// R_BC: z_C along x_B pitched down by tilt_down_deg, x_C along y_B.
+  Mat3 R_BC() const;
+  Pose3 X_BC() const;
+};
+
+}  // namespace valvesim

@@ -1,0 +1,83 @@
+#pragma once
+// Vehicle parameters: the Girona500 as modelled for UWSim in the PANDORA era (DESIGN.md,
+// "Reference numbers"). Body frame B: x forward, y starboard, z down, origin at the centre of
+// buoyancy. Immutable after load.
+#include <string>
+#include <vector>
+
+#include "core/frames.hpp"
+#include "core/serialize.hpp"
+
+namespace valvesim {
+
+struct ThrusterParams {
+  std::string name;
+  Vec3 position_B_m = Vec3::Zero();  // thrust application point in B
+  Vec3 direction_B = Vec3::UnitX();  // unit direction of positive thrust in B
+  double max_thrust_N = 150.0;       // saturation of |thrust|
+  double time_constant_s = 0.2;      // first-order lag from command to thrust
+  double noise_std_N = 0.0;          // seeded white noise on the produced thrust
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("name", &name, {.doc = "thruster name (for logs)"});
+    a->Visit("position_B_m", &position_B_m, {.doc = "thrust point in the body frame, m"});
+    a->Visit("direction_B", &direction_B, {.doc = "unit direction of positive thrust in B"});
+    a->Visit("max_thrust_N", &max_thrust_N,
+             {.doc = "saturation of |thrust|, N", .min = 0.0, .exclusive_min = true});
+    a->Visit("time_constant_s", &time_constant_s,
+             {.doc = "first-order lag command -> thrust, s", .min = 0.0});
+    a->Visit("noise_std_N", &noise_std_N, {.doc = "white thrust noise std, N", .min = 0.0});
+  }
+};
+
+/// The five Girona500 thrusters: 2 surge/yaw, 2 heave/pitch, 1 sway.
+std::vector<ThrusterParams> Girona500Thrusters();
+
+struct VehicleParams {
+  double mass_kg = 98.0;                             // rigid-body (dry) mass
+  Vec3 inertia_kgm2 = Vec3(8.0, 8.0, 8.0);           // principal inertia about G, in B axes
+  Vec3 p_BoG_B_m = Vec3(0.0, 0.0, 0.05);             // centre of gravity below the buoyancy centre
+  double net_buoyancy_N = 0.0;                       // buoyancy minus the weight of vehicle + arm
+  Vec3 added_mass_kg = Vec3(49.0, 49.0, 49.0);       // surge, sway, heave added mass
+  Vec3 added_inertia_kgm2 = Vec3(0.0, 0.0, 0.0);     // roll, pitch, yaw added inertia
+  std::vector<double> linear_damping{0, 0, 0, 130, 130, 130};     // N/(m/s), N m/(rad/s)
+  std::vector<double> quadratic_damping{148, 148, 148, 180, 180, 180};  // N/(m/s)^2, ...
+  std::vector<ThrusterParams> thrusters = Girona500Thrusters();
+  double water_density_kg_m3 = 1025.0;
+  double gravity_m_s2 = 9.81;
+  Vec3 initial_position_W_m = Vec3(0.0, 0.0, 5.0);   // B origin in W (NED), m
+  Vec3 initial_rpy_deg = Vec3(0.0, 0.0, 0.0);        // roll, pitch, yaw of B in W, deg
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("mass_kg", &mass_kg, {.doc = "rigid-body mass, kg", .min = 0.0, .exclusive_min = true});
+    a->Visit("inertia_kgm2", &inertia_kgm2,
+             {.doc = "principal inertia about the centre of gravity (B axes), kg m^2", .min = 0.0,
+              .exclusive_min = true});
+    a->Visit("p_BoG_B_m", &p_BoG_B_m,
+             {.doc = "centre of gravity relative to the centre of buoyancy (B origin), m"});
+    a->Visit("net_buoyancy_N", &net_buoyancy_N,
+             {.doc = "buoyancy minus total weight (vehicle + arm); > 0 floats up, N"});
+    a->Visit("added_mass_kg", &added_mass_kg,
+             {.doc = "added mass on surge, sway, heave, kg", .min = 0.0});
+    a->Visit("added_inertia_kgm2", &added_inertia_kgm2,
+             {.doc = "added inertia on roll, pitch, yaw, kg m^2", .min = 0.0});
+    a->Visit("linear_damping", &linear_damping,
+             {.doc = "linear damping on (u, v, w, p, q, r): N/(m/s) and N m/(rad/s)", .min = 0.0,
+              .fixed_size = true});
+    a->Visit("quadratic_damping", &quadratic_damping,
+             {.doc = "quadratic damping on (u, v, w, p, q, r): N/(m/s)^2 and N m/(rad/s)^2",
+              .min = 0.0, .fixed_size = true});
+    a->Visit("thrusters", &thrusters, {.doc = "thruster layout (default: Girona500's five)"});
+    a->Visit("water_density_kg_m3", &water_density_kg_m3,
+             {.doc = "sea water density, kg/m^3", .min = 900.0, .max = 1100.0});
+    a->Visit("gravity_m_s2", &gravity_m_s2, {.doc = "gravity, m/s^2", .min = 0.0});
+    a->Visit("initial_position_W_m", &initial_position_W_m,
+             {.doc = "initial vehicle position in W (NED), m"});
+    a->Visit("initial_rpy_deg", &initial_rpy_deg,
+             {.doc = "initial roll, pitch, yaw of B in W, deg", .min = -360.0, .max = 360.0});
+  }
+};
+
+}  // namespace valvesim

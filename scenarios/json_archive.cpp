@@ -1,0 +1,239 @@
+#include "scenarios/json_archive.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace valvesim {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string Describe(const Json& j) {
+  std::string text;
+  if (j.is_null()) {
+    text = "null";
+  } else if (j.is_object()) {
+    text = "an object";
+  } else if (j.is_array()) {
+    text = "an array of " + std::to_string(j.size());
+  } else if (j.is_string()) {
+    text = "the string " + j.dump();
+  } else if (j.is_boolean()) {
+    text = j.dump();
+  } else {
+    text = j.dump();
+  }
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+std::string ExpectedNumber(const FieldInfo& info, bool integer) {
+  std::string s = integer ? "an integer" : "a number";
+  if (info.min && info.max) {
+    s += " in " + std::string(info.exclusive_min ? "(" : "[") + Num(*info.min) + ", " +
+         Num(*info.max) + (info.exclusive_max ? ")" : "]");
+  } else if (info.min) {
+    s += (info.exclusive_min ? " > " : " >= ") + Num(*info.min);
+  } else if (info.max) {
+    s += (info.exclusive_max ? " < " : " <= ") + Num(*info.max);
+  }
+  return s;
+}
+
+std::string ClosestName(const std::string& name, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_d = 4;
+  for (const auto& k : known) {
+    const std::size_t d = EditDistance(name, k);
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  return best;
+}
+
+bool JsonReader::CheckNumber(const std::string& p, double v, const FieldInfo& info, bool integer,
+                             const Json& j) {
+  const bool below = info.min && (info.exclusive_min ? v <= *info.min : v < *info.min);
+  const bool above = info.max && (info.exclusive_max ? v >= *info.max : v > *info.max);
+  if (!std::isfinite(v) || below || above) {
+    Error(p, "expected " + ExpectedNumber(info, integer) + ", got " + Describe(j));
+    return false;
+  }
+  return true;
+}
+
+void JsonReader::ReadValue(const Json& j, const std::string& p, double* v, const FieldInfo& info) {
+  if (!j.is_number()) {
+    Error(p, "expected " + ExpectedNumber(info, false) + ", got " + Describe(j));
+    return;
+  }
+  const double x = j.get<double>();
+  if (CheckNumber(p, x, info, false, j)) *v = x;
+}
+
+void JsonReader::ReadValue(const Json& j, const std::string& p, int* v, const FieldInfo& info) {
+  if (!j.is_number_integer() || j.get<std::int64_t>() > std::numeric_limits<int>::max() ||
+      j.get<std::int64_t>() < std::numeric_limits<int>::min()) {
+    Error(p, "expected " + ExpectedNumber(info, true) + ", got " + Describe(j));
+    return;
+  }
+  const int x = j.get<int>();
+  if (CheckNumber(p, x, info, true, j)) *v = x;
+}
+
+void JsonReader::ReadValue(const Json& j, const std::string& p, std::uint64_t* v,
+                           const FieldInfo&) {
+  if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<std::int64_t>() >= 0)) {
+    Error(p, "expected a non-negative integer, got " + Describe(j));
+    return;
+  }
+  *v = j.get<std::uint64_t>();
+}
+
+void JsonReader::ReadValue(const Json& j, const std::string& p, bool* v, const FieldInfo&) {
+  if (!j.is_boolean()) {
+    Error(p, "expected true or false, got " + Describe(j));
+    return;
+  }
+  *v = j.get<bool>();
+}
+
+void JsonReader::ReadValue(const Json& j, const std::string& p, std::string* v,
+                           const FieldInfo& info) {
+  if (!j.is_string()) {
+    Error(p, "expected a string, got " + Describe(j));
+    return;
+  }
+  std::string s = j.get<std::string>();
+  if (!info.one_of.empty() &&
+      std::find(info.one_of.begin(), info.one_of.end(), s) == info.one_of.end()) {
+    std::string options;
+    for (const auto& o : info.one_of) options += (options.empty() ? "\"" : ", \"") + o + "\"";
+    Error(p, "expected one of " + options + ", got " + Describe(j));
+    return;
+  }
+  if (info.is_path) {
+    std::filesystem::path path(s);
+    if (path.is_relative()) path = base_dir_ / path;
+    path = path.lexically_normal();
+    if (!std::filesystem::is_regular_file(path)) {
+      Error(p, "file not found: " + path.string());
+      return;
+    }
+    s = path.string();
+  }
+  *v = std::move(s);
+}
+
+bool JsonReader::ReadFixedArray(const Json& j, const std::string& p, double* out, int n,
+                                const FieldInfo& info) {
+  if (!j.is_array() || static_cast<int>(j.size()) != n) {
+    Error(p, "expected an array of " + std::to_string(n) + " numbers, got " + Describe(j));
+    return false;
+  }
+  bool ok = true;
+  for (int i = 0; i < n; ++i) {
+    const Json& e = j[static_cast<std::size_t>(i)];
+    const std::string ep = p + "/" + std::to_string(i);
+    if (!e.is_number()) {
+      Error(ep, "expected " + ExpectedNumber(info, false) + ", got " + Describe(e));
+      ok = false;
+    } else if (!CheckNumber(ep, e.get<double>(), info, false, e)) {
+      ok = false;
+    } else {
+      out[i] = e.get<double>();
+    }
+  }
+  return ok;
+}
+
+void JsonReader::ReadValue(const Json& j, const std::string& p, Eigen::Vector3d* v,
+                           const FieldInfo& info) {
+  double tmp[3];
+  if (ReadFixedArray(j, p, tmp, 3, info)) *v = Eigen::Vector3d(tmp[0], tmp[1], tmp[2]);
+}
+
+void JsonReader::ReadValue(const Json& j, const std::string& p, Eigen::Vector2d* v,
+                           const FieldInfo& info) {
+  double tmp[2];
+  if (ReadFixedArray(j, p, tmp, 2, info)) *v = Eigen::Vector2d(tmp[0], tmp[1]);
+}
+
+void JsonReader::ReadValue(const Json& j, const std::string& p, std::vector<double>* v,
+                           const FieldInfo& info) {
+  if (!j.is_array()) {
+    Error(p, "expected an array of numbers, got " + Describe(j));
+    return;
+  }
+  const int n = static_cast<int>(j.size());
+  if (info.fixed_size && n != static_cast<int>(v->size())) {
+    Error(p, "expected an array of " + std::to_string(v->size()) + " numbers, got " + Describe(j));
+    return;
+  }
+  std::vector<double> out(static_cast<std::size_t>(n));
+  if (ReadFixedArray(j, p, out.data(), n, info)) *v = std::move(out);
+}
+
+void JsonReader::ReadValue(const Json& j, const std::string& p, std::vector<std::string>* v,
+                           const FieldInfo& info) {
+  if (!j.is_array()) {
+    Error(p, "expected an array of strings, got " + Describe(j));
+    return;
+  }
+  std::vector<std::string> out(j.size());
+  bool ok = true;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::size_t before = errors_->size();
+    ReadValue(j[i], p + "/" + std::to_string(i), &out[i], info);
+    ok = ok && errors_->size() == before;
+  }
+  if (ok) *v = std::move(out);
+}
+
+Json SchemaWriter::NumberSchema(const FieldInfo& info, const char* type) {
+  Json s = {{"type", type}};
+  if (info.min) s[info.exclusive_min ? "exclusiveMinimum" : "minimum"] = *info.min;
+  if (info.max) s[info.exclusive_max ? "exclusiveMaximum" : "maximum"] = *info.max;
+  return s;
+}
+
+Json SchemaWriter::FieldSchema(const std::string&, const FieldInfo& info) {
+  Json s = {{"type", "string"}};
+  if (!info.one_of.empty()) s["enum"] = info.one_of;
+  return s;
+}
+
+Json SchemaWriter::ArraySchema(Json items, int size) {
+  Json s = {{"type", "array"}, {"items", std::move(items)}};
+  if (size >= 0) {
+    s["minItems"] = size;
+    s["maxItems"] = size;
+  }
+  return s;
+}
+
+}  // namespace valvesim

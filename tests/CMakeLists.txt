@@ -1,0 +1,28 @@
+# One GoogleTest executable per *_test.cpp, mirroring the source folders.
+include(GoogleTest)
+
+add_library(valvesim_test_support INTERFACE)
+target_include_directories(valvesim_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(valvesim_test_support INTERFACE
+  VALVESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(valvesim_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+function(valvesim_add_tests folder library)
+  file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  foreach(_src IN LISTS _tests)
+    get_filename_component(_name ${_src} NAME_WE)
+    set(_target ${folder}_${_name})
+    add_executable(${_target} ${_src})
+    target_link_libraries(${_target} PRIVATE ${library} valvesim_test_support)
+    gtest_discover_tests(${_target} DISCOVERY_MODE PRE_TEST
+      TEST_PREFIX "${folder}." PROPERTIES LABELS ${folder} ENVIRONMENT
+      "VALVESIM_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  endforeach()
+endfunction()
+
+valvesim_add_tests(core valvesim_core)
+valvesim_add_tests(scenarios valvesim_scenarios)
+valvesim_add_tests(sim "valvesim_sim;valvesim_scenarios")
+valvesim_add_tests(vision valvesim_vision)
+valvesim_add_tests(app valvesim_app)
+valvesim_add_tests(e2e valvesim_app)
