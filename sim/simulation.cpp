@@ -110,6 +110,19 @@ const RunSummary& Simulation::Run() {
   return summary_;
 }
 
+SceneState Simulation::scene_state() const {
+  SceneState scene;
+  scene.X_WB = world_.vehicle().X_WB;
+  const ArmParams& arm = scenario_.arm;
+  scene.q_arm = ArmJoints(arm.slew.initial_rad, arm.elevation.initial_rad, arm.elbow.initial_rad,
+                          arm.roll.initial_rad);
+  scene.jaw_gap_m = arm.gripper.open_width_m;
+  for (const ValveParams& v : scenario_.panel.valves) {
+    scene.valve_angle_rad.push_back(DegToRad(v.initial_angle_deg));
+  }
+  return scene;
+}
+
 void Simulation::LogRow() {
   if (!hooks_.observer) return;
   const auto& table = ColumnTable();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/scenario.hpp"
+#include "core/scene.hpp"
 #include "sim/run_observer.hpp"
 #include "sim/run_summary.hpp"
 #include "sim/schedule.hpp"
@@ -36,6 +37,9 @@ class Simulation {
   double time_s() const { return static_cast<double>(step_) * scenario_.sim.physics_dt_s; }
   /// Wall seconds spent per stage (zeros without a clock).
   const std::array<double, kNumStages>& stage_seconds() const { return stage_seconds_; }
+
+  /// What the camera would see now (true state), for the renderer.
+  SceneState scene_state() const;
 
   /// The trajectory columns, with units in their names.
   static const std::vector<std::string>& Columns();
