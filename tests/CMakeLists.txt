@@ -26,3 +26,15 @@ valvesim_add_tests(sim "valvesim_sim;valvesim_scenarios")
 valvesim_add_tests(vision valvesim_vision)
 valvesim_add_tests(app valvesim_app)
 valvesim_add_tests(e2e valvesim_app)
+
+# The CLI test drives the real executable.
+target_compile_definitions(app_cli_test PRIVATE VALVESIM_CLI="$<TARGET_FILE:valvesim>")
+add_dependencies(app_cli_test valvesim)
+
+# Every shipped scenario validates against the committed JSON Schema (independent validator).
+file(GLOB VALVESIM_SHIPPED_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.json)
+list(FILTER VALVESIM_SHIPPED_SCENARIOS EXCLUDE REGEX "valvesim\\.schema\\.json$")
+add_test(NAME scenarios.shipped_scenarios_match_schema
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_schema.py
+                 ${PROJECT_SOURCE_DIR}/scenarios/valvesim.schema.json ${VALVESIM_SHIPPED_SCENARIOS})
+set_tests_properties(scenarios.shipped_scenarios_match_schema PROPERTIES LABELS scenarios)

@@ -1,0 +1,90 @@
+// The valvesim executable's contract: exit codes, --help and --version, validate's output.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <sys/wait.h>
+
+#include "test_support.hpp"
+
+namespace valvesim {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::TempDir;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result Cli(const std::string& args) {
+  const std::string cmd = std::string(VALVESIM_CLI) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(Cli, HelpAndVersion) {
+  EXPECT_EQ(Cli("--help").exit_code, 0);
+  const Result v = Cli("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_THAT(v.output, HasSubstr("valvesim "));
+  for (const char* sub : {"run", "validate", "schema"}) {
+    const Result h = Cli(std::string(sub) + " --help");
+    EXPECT_EQ(h.exit_code, 0) << sub;
+    EXPECT_THAT(h.output, HasSubstr("Usage")) << sub;
+  }
+}
+
+TEST(Cli, UnknownSubcommandOrOptionIsBadInput) {
+  EXPECT_EQ(Cli("fly").exit_code, 2);
+  EXPECT_EQ(Cli("run --warp 9").exit_code, 2);
+}
+
+TEST(Cli, ValidateReportsEveryMistakeWithItsPath) {
+  TempDir dir;
+  const auto bad = dir.Write("three.json", R"({
+    "vehicle": {"mass_kg": "heavy"},
+    "perturbations": [{"type": "shove", "start_s": 1}],
+    "camera": {"width_px": 10}
+  })");
+  const Result r = Cli("validate " + bad.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("three.json: /vehicle/mass_kg: expected a number > 0, got the string \"heavy\""));
+  EXPECT_THAT(r.output, HasSubstr("three.json: /perturbations/0/type: expected one of \"force\", \"impulse\""));
+  EXPECT_THAT(r.output, HasSubstr("three.json: /camera/width_px: expected an integer in [16, 4096], got 10"));
+}
+
+TEST(Cli, ValidateAcceptsTheShippedScenarios) {
+  for (const auto& entry : std::filesystem::directory_iterator(testing::SourceDir() / "scenarios")) {
+    const auto p = entry.path();
+    if (p.extension() != ".json" || p.filename() == "valvesim.schema.json") continue;
+    const Result r = Cli("validate " + p.string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(": ok"));
+  }
+}
+
+TEST(Cli, RunWithABadScenarioExitsTwoAndWritesNothing) {
+  TempDir dir;
+  const auto bad = dir.Write("bad.json", R"({"sim": {"physics_dt_s": 0}})");
+  const Result r = Cli("run " + bad.string() + " -o " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("/sim/physics_dt_s"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "metrics.json"));
+}
+
+TEST(Cli, SchemaPrintsAJsonSchema) {
+  const Result r = Cli("schema");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("\"$schema\": \"https://json-schema.org/draft/2020-12/schema\""));
+}
+
+}  // namespace
+}  // namespace valvesim
