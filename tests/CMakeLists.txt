@@ -38,3 +38,7 @@ add_test(NAME scenarios.shipped_scenarios_match_schema
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_schema.py
                  ${PROJECT_SOURCE_DIR}/scenarios/valvesim.schema.json ${VALVESIM_SHIPPED_SCENARIOS})
 set_tests_properties(scenarios.shipped_scenarios_match_schema PROPERTIES LABELS scenarios)
+
+# The sweep planner (scripts/sweep.py).
+add_test(NAME scripts.sweep_plan COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_plan_test.py)
+set_tests_properties(scripts.sweep_plan PROPERTIES LABELS scripts)
