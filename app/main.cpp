@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/vision_commands.hpp"
 #include "scenarios/scenario_io.hpp"
 
 int main(int argc, char** argv) {
@@ -33,6 +34,12 @@ int main(int argc, char** argv) {
   auto* schema_cmd = app.add_subcommand("schema", "Print the JSON Schema of the scenario format");
   schema_cmd->add_option("-o,--out", schema_out, "Write it to this file instead");
 
+  TemplateOptions template_opts;
+  auto* template_cmd = app.add_subcommand("template", "Generate the panel face texture (PNG)");
+  template_cmd->add_option("-o,--out", template_opts.out_file, "Output PNG")->capture_default_str();
+  template_cmd->add_option("--scenario", template_opts.scenario, "Panel geometry from this scenario");
+  template_cmd->add_option("--width", template_opts.width_px, "Width, px")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -44,6 +51,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return RunCommand(run, std::cout);
     if (*validate_cmd) return ValidateCommand(validate_files, validate_overrides, std::cout);
     if (*schema_cmd) return SchemaCommand(schema_out, std::cout);
+    if (*template_cmd) return TemplateCommand(template_opts, std::cout);
   } catch (const ScenarioError& e) {
     std::cerr << "valvesim: bad input:\n" << e.what() << "\n";
     return kExitBadInput;
