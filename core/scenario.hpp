@@ -9,6 +9,7 @@
 
 #include "core/arm_model.hpp"
 #include "core/camera_model.hpp"
+#include "core/navigation_model.hpp"
 #include "core/panel_model.hpp"
 #include "core/perturbation_model.hpp"
 #include "core/sensor_model.hpp"
@@ -78,6 +79,7 @@ struct Scenario {
   std::vector<PushParams> perturbations;
   CurrentParams current;
   SensorParams sensors;
+  NavigationParams navigation;
   CameraParams camera;
   OutputParams output;
 
@@ -94,6 +96,7 @@ struct Scenario {
     a->Visit("perturbations", &perturbations, {.doc = "scheduled pushes"});
     a->Visit("current", &current, {.doc = "water current"});
     a->Visit("sensors", &sensors, {.doc = "navigation sensors"});
+    a->Visit("navigation", &navigation, {.doc = "EKF-SLAM: process noise, gates, initial fix"});
     a->Visit("camera", &camera, {.doc = "forward camera"});
     a->Visit("output", &output, {.doc = "optional outputs"});
   }

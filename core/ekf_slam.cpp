@@ -1,0 +1,489 @@
+#include "core/ekf_slam.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace valvesim {
+namespace {
+
+// The assumed sensor variances never go below this, so a noiseless sensor in a scenario does
+// not make the innovation covariance singular.
+constexpr double kMinVariance = 1e-12;
+
+[[noreturn]] void Fail(const char* what) {
+  std::fprintf(stderr, "valvesim: navigation invariant violated: %s\n", what);
+  std::abort();
+}
+
+double Square(double v) { return v * v; }
+
+// Regularised lower incomplete gamma P(a, x): series below a + 1, Lentz's continued fraction
+// for the complement above (Numerical Recipes, 6.2).
+double RegularizedGammaP(double a, double x) {
+  if (x <= 0.0) return 0.0;
+  const double log_prefactor = -x + a * std::log(x) - std::lgamma(a);
+  if (x < a + 1.0) {
+    double ap = a, term = 1.0 / a, sum = term;
+    for (int n = 0; n < 10000 && std::abs(term) > std::abs(sum) * 1e-16; ++n) {
+      ap += 1.0;
+      term *= x / ap;
+      sum += term;
+    }
+    return sum * std::exp(log_prefactor);
+  }
+  constexpr double kTiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
+  for (int i = 1; i < 10000; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1.0) < 1e-16) break;
+  }
+  return 1.0 - std::exp(log_prefactor) * h;
+}
+
+// d heading / d z for heading = atan2(z.y, z.x): the row (-z.y, z.x, 0) / (z.x^2 + z.y^2).
+Eigen::RowVector3d HeadingGradient(const Vec3& z_W) {
+  const double rho2 = std::max(z_W.head<2>().squaredNorm(), 1e-12);
+  return Eigen::RowVector3d(-z_W.y(), z_W.x(), 0.0) / rho2;
+}
+
+}  // namespace
+
+double ChiSquareCdf(double x, int dof) {
+  if (dof < 1) Fail("ChiSquareCdf: dof must be >= 1");
+  return RegularizedGammaP(0.5 * dof, 0.5 * x);
+}
+
+double ChiSquareQuantile(double probability, int dof) {
+  if (!(probability > 0.0 && probability < 1.0)) Fail("ChiSquareQuantile: p must be in (0, 1)");
+  double lo = 0.0, hi = std::max(1.0, 2.0 * dof);
+  while (ChiSquareCdf(hi, dof) < probability) hi *= 2.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (ChiSquareCdf(mid, dof) < probability ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+Mat3 PanelRotation(double heading_rad) {
+  const Vec3 z_P_W(std::cos(heading_rad), std::sin(heading_rad), 0.0);
+  const Vec3 y_P_W = Vec3::UnitZ();
+  Mat3 R;
+  R.col(0) = y_P_W.cross(z_P_W);
+  R.col(1) = y_P_W;
+  R.col(2) = z_P_W;
+  return R;
+}
+
+double PanelHeading(const Mat3& R_WP) { return std::atan2(R_WP(1, 2), R_WP(0, 2)); }
+
+PanelMeasurement MakePanelMeasurement(const PanelDetection& d, const Pose3& X_BC,
+                                      const Mat3& R_WB, double imu_var, double cov_scale) {
+  const Mat3& R_BC = X_BC.linear();
+  const Vec3 p_CP_C = d.X_CP.translation();
+  const Vec3 p_BP_B = X_BC * p_CP_C;
+  const Mat3 R_WC = R_WB * R_BC;
+  const Vec3 z_P_W = R_WC * d.X_CP.linear().col(2);
+  PanelMeasurement m;
+  m.z << p_BP_B, std::atan2(z_P_W.y(), z_P_W.x());
+
+  // First-order error map from the noise n = (dp_C, dtheta_C, dphi_W) (detection convention
+  // X_CP_true = exp(dtheta) X_CP + dp; IMU R_WB_true = exp(dphi) R_WB) to z's error.
+  Eigen::Matrix<double, 4, 9> G = Eigen::Matrix<double, 4, 9>::Zero();
+  G.block<3, 3>(0, 0) = -R_BC;
+  G.block<3, 3>(0, 3) = R_BC * Skew(p_CP_C);
+  G.block<3, 3>(0, 6) = Skew(p_BP_B) * R_WB.transpose();
+  const Eigen::RowVector3d g = HeadingGradient(z_P_W) * Skew(z_P_W);
+  G.block<1, 3>(3, 3) = g * R_WC;
+  G.block<1, 3>(3, 6) = g;
+  Eigen::Matrix<double, 9, 9> cov_n = Eigen::Matrix<double, 9, 9>::Zero();
+  cov_n.topLeftCorner<6, 6>() = cov_scale * d.cov_CP;
+  cov_n.bottomRightCorner<3, 3>() = imu_var * Mat3::Identity();
+  m.R = G * cov_n * G.transpose();
+  m.R = (0.5 * (m.R + m.R.transpose())).eval();
+  return m;
+}
+
+Vec4 PredictPanelMeasurement(const Vec3& p_WB_W, const Vec4& landmark, const Mat3& R_WB) {
+  Vec4 z;
+  z << R_WB.transpose() * (landmark.head<3>() - p_WB_W), landmark(3);
+  return z;
+}
+
+Vec4 LandmarkFromMeasurement(const Vec3& p_WB_W, const Vec4& z, const Mat3& R_WB) {
+  Vec4 landmark;
+  landmark << p_WB_W + R_WB * z.head<3>(), WrapAngle(z(3));
+  return landmark;
+}
+
+const char* UpdateResultName(UpdateResult result) {
+  switch (result) {
+    case UpdateResult::kAccepted: return "accepted";
+    case UpdateResult::kRejected: return "rejected";
+    case UpdateResult::kInitialized: return "initialized";
+    case UpdateResult::kSkipped: return "skipped";
+  }
+  return "?";
+}
+
+// ---- EkfSlam ---------------------------------------------------------------------------------
+
+EkfSlam::EkfSlam(const NavigationParams& nav, const SensorParams& sensors, const Pose3& X_BC)
+    : nav_(nav), X_BC_(X_BC) {
+  dvl_var_ = std::max(Square(sensors.dvl.velocity_noise_m_s), kMinVariance);
+  depth_var_ = std::max(Square(sensors.depth.noise_m), kMinVariance);
+  imu_var_ = nav.model_imu_orientation_noise
+                 ? Square(DegToRad(sensors.imu.orientation_noise_deg))
+                 : 0.0;
+  gate_detection_ = ChiSquareQuantile(nav.detection_gate_probability, kLandmarkStateDim);
+  gate_dvl_ = ChiSquareQuantile(nav.dvl_gate_probability, 3);
+  gate_depth_ = ChiSquareQuantile(nav.depth_gate_probability, 1);
+  landmark_offset_.fill(-1);
+}
+
+void EkfSlam::CheckInitialized(const char* what) const {
+  if (!initialized_) Fail(what);
+}
+
+void EkfSlam::Initialize(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W, const Mat6& cov) {
+  t_s_ = t_s;
+  x_.resize(kVehicleStateDim);
+  x_ << p_WB_W, v_WB_W;
+  P_ = cov;
+  landmark_offset_.fill(-1);
+  last_d2_ = 0.0;
+  initialized_ = true;
+}
+
+void EkfSlam::Initialize(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W) {
+  Vec6 var;
+  var << Vec3::Constant(Square(nav_.initial_position_std_m)),
+      Vec3::Constant(Square(nav_.initial_velocity_std_m_s));
+  Initialize(t_s, p_WB_W, v_WB_W, Mat6(var.asDiagonal()));
+}
+
+void EkfSlam::Predict(double t_s, const Vec3& a_WB_W) {
+  CheckInitialized("EkfSlam::Predict before Initialize");
+  const double dt = t_s - t_s_;
+  if (!(dt >= 0.0)) Fail("EkfSlam::Predict: time went backwards");
+  if (dt == 0.0) return;
+  x_.segment<3>(0) += dt * x_.segment<3>(3) + 0.5 * dt * dt * a_WB_W;
+  x_.segment<3>(3) += dt * a_WB_W;
+  // P <- F P F^T + Q with F = [I, dt I; 0, I] on the vehicle block, landmarks static: first the
+  // rows (F P), then the columns ((F P) F^T). Disjoint blocks: no aliasing, no temporaries.
+  P_.topRows<3>() += dt * P_.middleRows<3>(3);
+  P_.leftCols<3>() += dt * P_.middleCols<3>(3);
+  const double q = nav_.accel_psd_m2_s3;
+  const Mat3 I = Mat3::Identity();
+  P_.block<3, 3>(0, 0) += (q * dt * dt * dt / 3.0) * I;
+  P_.block<3, 3>(0, 3) += (q * dt * dt / 2.0) * I;
+  P_.block<3, 3>(3, 0) += (q * dt * dt / 2.0) * I;
+  P_.block<3, 3>(3, 3) += (q * dt) * I;
+  t_s_ = t_s;
+}
+
+template <int M>
+UpdateResult EkfSlam::Update(
+    const Eigen::Matrix<double, M, 1>& y,
+    const Eigen::Matrix<double, M, Eigen::Dynamic, Eigen::RowMajor, M, kMaxStateDim>& H,
+    const Eigen::Matrix<double, M, M>& R, double gate) {
+  using MatNM = Eigen::Matrix<double, Eigen::Dynamic, M, Eigen::ColMajor, kMaxStateDim, M>;
+  const int n = state_dim();
+  MatNM PHt;
+  PHt.noalias() = P_ * H.transpose();
+  Eigen::Matrix<double, M, M> S;
+  S.noalias() = H * PHt;
+  S += R;
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
+  if (llt.info() != Eigen::Success) {
+    last_d2_ = std::numeric_limits<double>::infinity();
+    return UpdateResult::kRejected;
+  }
+  last_d2_ = y.dot(llt.solve(y));
+  if (!(last_d2_ <= gate)) return UpdateResult::kRejected;
+  // K = P H^T S^-1; S is symmetric, so K^T = S^-1 (P H^T)^T.
+  const MatNM K = llt.solve(PHt.transpose()).transpose();
+  x_.noalias() += K * y;
+  // Joseph form: P = (I - K H) P (I - K H)^T + K R K^T, then re-symmetrised.
+  StateMatrix IKH = StateMatrix::Identity(n, n);
+  IKH.noalias() -= K * H;
+  StateMatrix IKHP;
+  IKHP.noalias() = IKH * P_;
+  const MatNM KR = K * R;
+  P_.noalias() = IKHP * IKH.transpose();
+  P_.noalias() += KR * K.transpose();
+  IKHP = 0.5 * (P_ + P_.transpose());
+  P_ = IKHP;
+  return UpdateResult::kAccepted;
+}
+
+UpdateResult EkfSlam::UpdateDvl(const Vec3& v_WB_B, const Mat3& R_WB) {
+  CheckInitialized("EkfSlam::UpdateDvl before Initialize");
+  const Vec3 v_W = x_.segment<3>(3);
+  const Vec3 y = v_WB_B - R_WB.transpose() * v_W;
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor, 3, kMaxStateDim> H(3, state_dim());
+  H.setZero();
+  H.block<3, 3>(0, 3) = R_WB.transpose();
+  // The IMU rotation error dphi enters as R_WB^T [v_W]x dphi.
+  const Mat3 Sv = R_WB.transpose() * Skew(v_W);
+  const Mat3 R = dvl_var_ * Mat3::Identity() + imu_var_ * Sv * Sv.transpose();
+  return Update<3>(y, H, R, gate_dvl_);
+}
+
+UpdateResult EkfSlam::UpdateDepth(double z_W_m) {
+  CheckInitialized("EkfSlam::UpdateDepth before Initialize");
+  Eigen::Matrix<double, 1, 1> y(z_W_m - x_(2));
+  Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxStateDim> H(1, state_dim());
+  H.setZero();
+  H(0, 2) = 1.0;
+  return Update<1>(y, H, Eigen::Matrix<double, 1, 1>(depth_var_), gate_depth_);
+}
+
+UpdateResult EkfSlam::UpdatePanel(const PanelDetection& detection, const Mat3& R_WB,
+                                  int landmark_id) {
+  CheckInitialized("EkfSlam::UpdatePanel before Initialize");
+  if (landmark_id < 0 || landmark_id >= kMaxLandmarks) Fail("UpdatePanel: bad landmark id");
+  const PanelMeasurement m =
+      MakePanelMeasurement(detection, X_BC_, R_WB, imu_var_, nav_.detection_cov_scale);
+  const int offset = landmark_offset_[static_cast<std::size_t>(landmark_id)];
+  if (offset < 0) return AddLandmark(m, R_WB, landmark_id);
+
+  const Vec4 landmark = x_.segment<4>(offset);
+  Vec4 y = m.z - PredictPanelMeasurement(x_.segment<3>(0), landmark, R_WB);
+  y(3) = WrapAngle(y(3));
+  Eigen::Matrix<double, 4, Eigen::Dynamic, Eigen::RowMajor, 4, kMaxStateDim> H(4, state_dim());
+  H.setZero();
+  H.block<3, 3>(0, 0) = -R_WB.transpose();
+  H.block<3, 3>(0, offset) = R_WB.transpose();
+  H(3, offset + 3) = 1.0;
+  const UpdateResult result = Update<4>(y, H, m.R, gate_detection_);
+  x_(offset + 3) = WrapAngle(x_(offset + 3));
+  return result;
+}
+
+UpdateResult EkfSlam::AddLandmark(const PanelMeasurement& m, const Mat3& R_WB, int id) {
+  const int n = state_dim();
+  if (n + kLandmarkStateDim > kMaxStateDim) Fail("AddLandmark: state full");
+  // landmark = g(p_WB, z) = (p_WB + R_WB z_p, z_h): Gx = d g / d x (only p_WB), Gz = d g / d z.
+  Eigen::Matrix<double, 4, Eigen::Dynamic, Eigen::RowMajor, 4, kMaxStateDim> Gx(4, n);
+  Gx.setZero();
+  Gx.block<3, 3>(0, 0) = Mat3::Identity();
+  Mat4 Gz = Mat4::Identity();
+  Gz.topLeftCorner<3, 3>() = R_WB;
+  const Eigen::Matrix<double, 4, Eigen::Dynamic, Eigen::RowMajor, 4, kMaxStateDim> GxP = Gx * P_;
+  const Mat4 P_LL = GxP * Gx.transpose() + Gz * m.R * Gz.transpose();
+
+  const Vec4 landmark = LandmarkFromMeasurement(x_.segment<3>(0), m.z, R_WB);
+  x_.conservativeResize(n + kLandmarkStateDim);
+  x_.segment<4>(n) = landmark;
+  P_.conservativeResize(n + kLandmarkStateDim, n + kLandmarkStateDim);
+  P_.block(n, 0, kLandmarkStateDim, n) = GxP;
+  P_.block(0, n, n, kLandmarkStateDim) = GxP.transpose();
+  P_.block<4, 4>(n, n) = 0.5 * (P_LL + P_LL.transpose());
+  landmark_offset_[static_cast<std::size_t>(id)] = n;
+  last_d2_ = 0.0;
+  return UpdateResult::kInitialized;
+}
+
+int EkfSlam::landmark_offset(int id) const {
+  if (id < 0 || id >= kMaxLandmarks) return -1;
+  return landmark_offset_[static_cast<std::size_t>(id)];
+}
+
+bool EkfSlam::has_landmark(int id) const { return landmark_offset(id) >= 0; }
+
+std::optional<LandmarkEstimate> EkfSlam::landmark(int id) const {
+  const int offset = landmark_offset(id);
+  if (offset < 0) return std::nullopt;
+  LandmarkEstimate e;
+  e.p_WP_W = x_.segment<3>(offset);
+  e.heading_rad = x_(offset + 3);
+  e.cov = P_.block<4, 4>(offset, offset);
+  return e;
+}
+
+double EkfSlam::NeesPosition(const Vec3& p_true) const {
+  return Nees<3>(Vec3(p_true - p_WB_W()), cov_p_WB());
+}
+
+double EkfSlam::NeesVehicle(const Vec3& p_true, const Vec3& v_true) const {
+  Vec6 e;
+  e << p_true - p_WB_W(), v_true - v_WB_W();
+  return Nees<6>(e, Mat6(P_.block<6, 6>(0, 0)));
+}
+
+double EkfSlam::NeesLandmark(int id, const Vec3& p_WP_true, double heading_true) const {
+  const std::optional<LandmarkEstimate> l = landmark(id);
+  if (!l) Fail("NeesLandmark: no such landmark");
+  Vec4 e;
+  e << p_WP_true - l->p_WP_W, WrapAngle(heading_true - l->heading_rad);
+  return Nees<4>(e, l->cov);
+}
+
+// ---- Valves ----------------------------------------------------------------------------------
+
+ValveEstimate ComposeValveEstimate(const LandmarkEstimate& panel_estimate,
+                                   const PanelParams& panel, int k, double angle_rad,
+                                   double angle_var_rad2) {
+  if (k < 0 || k >= static_cast<int>(panel.valves.size())) {
+    throw std::out_of_range("ComposeValveEstimate: valve index " + std::to_string(k) +
+                            " not in [0, " + std::to_string(panel.valves.size()) + ")");
+  }
+  const Pose3 X_WP = panel_estimate.X_WP();
+  const Pose3 X_PV = panel.X_PV(k, angle_rad);
+  ValveEstimate v;
+  v.X_WV = X_WP * X_PV;
+  v.angle_rad = angle_rad;
+  // Inputs (p_WP_W, heading, angle) -> outputs (p_WV_W, rotation in W). A heading change turns
+  // the panel about z_W (y_P, down); an angle change turns the valve about z_P.
+  const Vec3 p_PV_W = X_WP.linear() * X_PV.translation();
+  Eigen::Matrix<double, 6, 5> J = Eigen::Matrix<double, 6, 5>::Zero();
+  J.block<3, 3>(0, 0) = Mat3::Identity();
+  J.block<3, 1>(0, 3) = Vec3::UnitZ().cross(p_PV_W);
+  J.block<3, 1>(3, 3) = Vec3::UnitZ();
+  J.block<3, 1>(3, 4) = X_WP.linear().col(2);
+  Eigen::Matrix<double, 5, 5> C = Eigen::Matrix<double, 5, 5>::Zero();
+  C.topLeftCorner<4, 4>() = panel_estimate.cov;
+  C(4, 4) = angle_var_rad2;
+  v.cov = J * C * J.transpose();
+  return v;
+}
+
+ValveAngleTracker::ValveAngleTracker(const PanelParams& panel, const NavigationParams& nav)
+    : measured_var_(Square(DegToRad(nav.valve_angle_std_deg))),
+      initial_var_(Square(DegToRad(nav.initial_valve_angle_std_deg))) {
+  for (const ValveParams& v : panel.valves) angle_rad_.push_back(DegToRad(v.initial_angle_deg));
+  measured_.assign(angle_rad_.size(), 0);
+}
+
+void ValveAngleTracker::Update(const PanelDetection& detection) {
+  const std::size_t n = std::min(angle_rad_.size(), detection.valve_angle_rad.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!detection.valve_angle_rad[k]) continue;
+    // The measurement is modulo pi: take the representative nearest the previous angle.
+    const double diff = *detection.valve_angle_rad[k] - angle_rad_[k];
+    angle_rad_[k] += diff - kPi * std::round(diff / kPi);
+    measured_[k] = 1;
+  }
+}
+
+double ValveAngleTracker::variance_rad2(int k) const {
+  return measured(k) ? measured_var_ : initial_var_;
+}
+
+// ---- Detection events ------------------------------------------------------------------------
+
+const char* DetectionTransitionName(DetectionTransition t) {
+  switch (t) {
+    case DetectionTransition::kNone: return "none";
+    case DetectionTransition::kFirstDetection: return "first_detection";
+    case DetectionTransition::kLost: return "detection_lost";
+    case DetectionTransition::kRegained: return "detection_regained";
+  }
+  return "?";
+}
+
+DetectionTracker::DetectionTracker(int lost_after_missed_ticks)
+    : lost_after_(std::max(1, lost_after_missed_ticks)) {}
+
+DetectionTransition DetectionTracker::OnCameraTick(bool accepted) {
+  if (accepted) {
+    missed_ = 0;
+    if (!ever_seen_) {
+      ever_seen_ = in_view_ = true;
+      return DetectionTransition::kFirstDetection;
+    }
+    if (!in_view_) {
+      in_view_ = true;
+      return DetectionTransition::kRegained;
+    }
+    return DetectionTransition::kNone;
+  }
+  if (missed_ < std::numeric_limits<int>::max()) ++missed_;
+  if (in_view_ && missed_ >= lost_after_) {
+    in_view_ = false;
+    return DetectionTransition::kLost;
+  }
+  return DetectionTransition::kNone;
+}
+
+// ---- Navigator -------------------------------------------------------------------------------
+
+Navigator::Navigator(const Scenario& s)
+    : panel_(s.panel),
+      ekf_(s.navigation, s.sensors, s.camera.X_BC()),
+      valve_angles_(s.panel, s.navigation),
+      tracker_(s.navigation.lost_after_missed_ticks) {}
+
+void Navigator::Start(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W) {
+  ekf_.Initialize(t_s, p_WB_W, v_WB_W);
+}
+
+SensorUpdateResult Navigator::OnSensors(const SensorReadings& r) {
+  if (!ekf_.initialized()) Fail("Navigator::OnSensors before Start");
+  if (r.imu) imu_ = *r.imu;
+  SensorUpdateResult result;
+  if (r.depth) {
+    ekf_.Predict(std::max(ekf_.time_s(), r.depth->t_s), a_WB_W_);
+    result.depth = ekf_.UpdateDepth(r.depth->z_W_m);
+  }
+  if (r.dvl && imu_) {
+    ekf_.Predict(std::max(ekf_.time_s(), r.dvl->t_s), a_WB_W_);
+    result.dvl = ekf_.UpdateDvl(r.dvl->v_WB_B, imu_->R_WB);
+  }
+  if (r.imu) ekf_.Predict(std::max(ekf_.time_s(), r.imu->t_s), a_WB_W_);
+  return result;
+}
+
+CameraTickResult Navigator::OnCamera(double t_s, const PanelDetection* detection) {
+  if (!ekf_.initialized()) Fail("Navigator::OnCamera before Start");
+  ekf_.Predict(std::max(ekf_.time_s(), t_s), a_WB_W_);
+  CameraTickResult result;
+  if (detection && imu_) result.update = ekf_.UpdatePanel(*detection, imu_->R_WB, 0);
+  const bool accepted = result.update == UpdateResult::kAccepted ||
+                        result.update == UpdateResult::kInitialized;
+  if (accepted) valve_angles_.Update(*detection);
+  result.transition = tracker_.OnCameraTick(accepted);
+  return result;
+}
+
+std::optional<ValveEstimate> Navigator::valve(int k) const {
+  const std::optional<LandmarkEstimate> panel = ekf_.landmark(0);
+  if (!panel) return std::nullopt;
+  ValveEstimate v = ComposeValveEstimate(*panel, panel_, k, valve_angles_.angle_rad(k),
+                                         valve_angles_.variance_rad2(k));
+  v.angle_measured = valve_angles_.measured(k);
+  return v;
+}
+
+NavigationEstimate Navigator::estimate() const {
+  NavigationEstimate e;
+  e.t_s = ekf_.time_s();
+  e.p_WB_W = ekf_.p_WB_W();
+  e.v_WB_W = ekf_.v_WB_W();
+  e.p_WB_std_m = ekf_.cov_p_WB().diagonal().cwiseSqrt();
+  e.v_WB_std_m_s = ekf_.cov_v_WB().diagonal().cwiseSqrt();
+  if (const std::optional<LandmarkEstimate> panel = ekf_.landmark(0)) {
+    e.has_panel = true;
+    e.p_WP_W = panel->p_WP_W;
+    e.panel_heading_rad = panel->heading_rad;
+    e.panel_std = panel->cov.diagonal().cwiseSqrt();
+  }
+  e.panel_in_view = tracker_.in_view();
+  return e;
+}
+
+}  // namespace valvesim

@@ -1,0 +1,67 @@
+#pragma once
+// Parameters of the navigation filter (core/ekf_slam.hpp): process noise, initial uncertainty,
+// outlier gates and the valve-angle bookkeeping. The sensor noise the filter assumes is the
+// configured sensor noise (core/sensor_model.hpp), times the scale factors here.
+#include "core/serialize.hpp"
+
+namespace valvesim {
+
+struct NavigationParams {
+  // Constant-velocity model driven by white acceleration noise of this power spectral density
+  // per W axis: over dt, Q = psd * [dt^3/3, dt^2/2; dt^2/2, dt].
+  double accel_psd_m2_s3 = 0.01;
+  // The initial fix (Sensors::InitialFix): position and velocity std per axis.
+  double initial_position_std_m = 0.01;
+  double initial_velocity_std_m_s = 0.02;
+  // Chi-square gates on the squared Mahalanobis distance of each innovation: an update whose
+  // distance exceeds the `probability` quantile of its dimension is rejected as an outlier.
+  double detection_gate_probability = 0.999;  // 4 dof: panel position in B + heading
+  double dvl_gate_probability = 0.9999;       // 3 dof
+  double depth_gate_probability = 0.9999;     // 1 dof
+  // Factor on the detections' own covariance (vision's PnP covariance may be optimistic).
+  double detection_cov_scale = 1.0;
+  // Whether the filter adds the IMU orientation noise to the DVL and detection covariances.
+  bool model_imu_orientation_noise = true;
+  // Measured handle angles (PanelDetection::valve_angle_rad): assumed noise, and the prior on
+  // the scenario's initial angles before any measurement.
+  double valve_angle_std_deg = 2.0;
+  double initial_valve_angle_std_deg = 5.0;
+  // Camera ticks without an accepted detection before the panel counts as lost.
+  int lost_after_missed_ticks = 5;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("accel_psd_m2_s3", &accel_psd_m2_s3,
+             {.doc = "white-acceleration PSD of the constant-velocity model per axis, m^2/s^3",
+              .min = 0.0, .exclusive_min = true});
+    a->Visit("initial_position_std_m", &initial_position_std_m,
+             {.doc = "initial fix: position std per axis, m", .min = 0.0, .exclusive_min = true});
+    a->Visit("initial_velocity_std_m_s", &initial_velocity_std_m_s,
+             {.doc = "initial fix: velocity std per axis, m/s", .min = 0.0,
+              .exclusive_min = true});
+    a->Visit("detection_gate_probability", &detection_gate_probability,
+             {.doc = "chi-square gate on panel detections (4 dof), probability", .min = 0.0,
+              .max = 1.0, .exclusive_min = true, .exclusive_max = true});
+    a->Visit("dvl_gate_probability", &dvl_gate_probability,
+             {.doc = "chi-square gate on DVL samples (3 dof), probability", .min = 0.0,
+              .max = 1.0, .exclusive_min = true, .exclusive_max = true});
+    a->Visit("depth_gate_probability", &depth_gate_probability,
+             {.doc = "chi-square gate on depth samples (1 dof), probability", .min = 0.0,
+              .max = 1.0, .exclusive_min = true, .exclusive_max = true});
+    a->Visit("detection_cov_scale", &detection_cov_scale,
+             {.doc = "factor on each detection's covariance", .min = 0.0, .exclusive_min = true});
+    a->Visit("model_imu_orientation_noise", &model_imu_orientation_noise,
+             {.doc = "add the IMU orientation noise to the DVL and detection covariances"});
+    a->Visit("valve_angle_std_deg", &valve_angle_std_deg,
+             {.doc = "assumed std of a measured handle angle, deg", .min = 0.0,
+              .exclusive_min = true});
+    a->Visit("initial_valve_angle_std_deg", &initial_valve_angle_std_deg,
+             {.doc = "std of the scenario's initial handle angles before a measurement, deg",
+              .min = 0.0, .exclusive_min = true});
+    a->Visit("lost_after_missed_ticks", &lost_after_missed_ticks,
+             {.doc = "camera ticks without an accepted detection before the panel is lost",
+              .min = 1});
+  }
+};
+
+}  // namespace valvesim
