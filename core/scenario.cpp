@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/dmp.hpp"
+
 namespace valvesim {
 namespace {
 
@@ -119,6 +121,15 @@ std::vector<ScenarioIssue> ValidateScenario(const Scenario& s) {
   }
 
   if (!(s.camera.near_m < s.camera.far_m)) c.Add("/camera/far_m", "must be > near_m");
+
+  for (const DmpParamIssue& issue : DmpParamIssues(s.dmp)) {
+    c.Add("/dmp/" + issue.field, issue.message);
+  }
+  if (s.demonstrations.files.empty() && s.demonstrations.pilot_count < 1) {
+    c.Add("/demonstrations/pilot_count",
+          "`demonstrations.pilot_count >= 1` when demonstrations.files is empty, got " +
+              std::to_string(s.demonstrations.pilot_count));
+  }
   return c.Take();
 }
 

@@ -9,6 +9,8 @@
 
 #include "core/arm_model.hpp"
 #include "core/camera_model.hpp"
+#include "core/demonstration.hpp"
+#include "core/dmp_model.hpp"
 #include "core/navigation_model.hpp"
 #include "core/panel_model.hpp"
 #include "core/perturbation_model.hpp"
@@ -81,6 +83,8 @@ struct Scenario {
   SensorParams sensors;
   NavigationParams navigation;
   CameraParams camera;
+  DemonstrationSetParams demonstrations;
+  DmpParams dmp;
   OutputParams output;
 
   template <class A>
@@ -98,6 +102,9 @@ struct Scenario {
     a->Visit("sensors", &sensors, {.doc = "navigation sensors"});
     a->Visit("navigation", &navigation, {.doc = "EKF-SLAM: process noise, gates, initial fix"});
     a->Visit("camera", &camera, {.doc = "forward camera"});
+    a->Visit("demonstrations", &demonstrations,
+             {.doc = "demonstration files, or how many the pilot records"});
+    a->Visit("dmp", &dmp, {.doc = "dynamic movement primitive: learning and reproduction"});
     a->Visit("output", &output, {.doc = "optional outputs"});
   }
 };
