@@ -1,5 +1,7 @@
 #include "core/arm_kinematics.hpp"
 
+#include <cmath>
+
 namespace valvesim {
 namespace {
 
@@ -22,5 +24,24 @@ std::array<Pose3, 5> ArmLinkPoses_A(const ArmParams& arm, const ArmJoints& q) {
 }
 
 Pose3 X_AE(const ArmParams& arm, const ArmJoints& q) { return ArmLinkPoses_A(arm, q)[4]; }
+
+Pose3 X_BE(const ArmParams& arm, const ArmJoints& q) { return X_BA(arm) * X_AE(arm, q); }
+
+ArmJoints InitialJoints(const ArmParams& arm) {
+  return {arm.slew.initial_rad, arm.elevation.initial_rad, arm.elbow.initial_rad,
+          arm.roll.initial_rad};
+}
+
+Mat3 R_AE(const ArmJoints& q) {
+  return (Eigen::AngleAxisd(q[0], Vec3::UnitZ()) * Eigen::AngleAxisd(q[1] + q[2], Vec3::UnitY()) *
+          Eigen::AngleAxisd(q[3], Vec3::UnitZ()))
+      .toRotationMatrix();
+}
+
+Vec3 ApproachAxis_A(const ArmJoints& q) {
+  const double phi = q[1] + q[2];
+  const double r = std::sin(phi);
+  return {r * std::cos(q[0]), r * std::sin(q[0]), std::cos(phi)};
+}
 
 }  // namespace valvesim

@@ -61,9 +61,11 @@ struct ArmParams {
   Vec3 elbow_offset_m = Vec3(0.23332, 0.0, 0.0);
   Vec3 roll_offset_m = Vec3(0.103, 0.0, 0.201);
   Vec3 tool_offset_m = Vec3(0.0, 0.0, 0.05);
-  JointParams slew{.min_rad = -0.43, .max_rad = 1.54, .link_mass_kg = 1.5};
-  JointParams elevation{.min_rad = -0.1, .max_rad = 1.45, .link_mass_kg = 2.0};
-  JointParams elbow{.min_rad = -1.22, .max_rad = 0.645, .link_mass_kg = 1.5};
+  JointParams slew{.min_rad = -0.43, .max_rad = 1.54, .link_mass_kg = 1.5, .initial_rad = 0.45};
+  JointParams elevation{.min_rad = -0.1, .max_rad = 1.45, .link_mass_kg = 2.0,
+                        .initial_rad = 1.25};
+  JointParams elbow{.min_rad = -1.22, .max_rad = 0.645, .link_mass_kg = 1.5,
+                    .initial_rad = -0.30};
   JointParams roll{.continuous = true, .link_mass_kg = 1.0};
   GripperParams gripper;
 

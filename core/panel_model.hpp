@@ -38,7 +38,9 @@ struct ValveParams {
 std::vector<ValveParams> DefaultValves();
 
 struct PanelParams {
-  Vec3 position_W_m = Vec3(1.45, 0.0, 5.55);  // centre of the front face in W
+  // Default: where the default vehicle pose (0, 0, 5) is the nominal hover for valve 1
+  // (NominalHoverX_WB, core/arm_ik.hpp): 1.27 m from the face, valve 1 right ahead of the arm.
+  Vec3 position_W_m = Vec3(1.2744, -0.011, 5.1841);  // centre of the front face in W
   double heading_deg = 0.0;     // direction of z_P (a viewer facing the panel looks this way)
   double width_m = 0.8;
   double height_m = 0.5;
