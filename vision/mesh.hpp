@@ -1,0 +1,38 @@
+#pragma once
+// Triangle meshes on the CPU, built in a body's own frame M (metres), for the renderer to
+// upload once. Vertices carry a normal (in M) and a texture coordinate.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/frames.hpp"
+
+namespace valvesim {
+
+struct MeshVertex {
+  std::array<float, 3> p_M;
+  std::array<float, 3> n_M;
+  std::array<float, 2> uv;
+};
+
+struct Mesh {
+  std::vector<MeshVertex> vertices;
+  std::vector<std::uint32_t> indices;  // triangles
+};
+
+/// Box of `size_m` (x, y, z extents) centred at X_MBox's origin, axes along X_MBox's.
+void AppendBox(Mesh* mesh, const Pose3& X_MBox, const Vec3& size_m);
+
+/// Box of square cross-section `width_m` from point a to point b (in M); nothing if a == b.
+void AppendBar(Mesh* mesh, const Vec3& a_M, const Vec3& b_M, double width_m);
+
+/// Closed cylinder of `radius_m` along X_MCyl's z axis, from z = 0 to z = length_m.
+void AppendCylinder(Mesh* mesh, const Pose3& X_MCyl, double radius_m, double length_m,
+                    int segments);
+
+/// Rectangle in M's z = z_m plane spanning [x0, x1] x [y0, y1], normal -z, texture coordinate
+/// (0, 0) at (x0, y0) and (u_max, v_max) at (x1, y1).
+void AppendRectangleZ(Mesh* mesh, double x0, double y0, double x1, double y1, double z_m,
+                      double u_max, double v_max);
+
+}  // namespace valvesim

@@ -1,0 +1,99 @@
+#pragma once
+// Finds the valve panel in a grey image and estimates its pose X_CP (paper, Sec. III-C):
+//   1. ORB on the template once (resampled to the panel's size at template_distance_m, its
+//      pyramid covering the farther views), ORB on the frame (in the region where the panel
+//      is predicted when a prior X_CP is given, else the whole frame);
+//   2. Hamming matching with a ratio test (with a prior: only against template features near
+//      the predicted position, "guided"); if tracking fails, a full-frame acquisition follows;
+//   3. RANSAC homography face -> image; at least min_inliers; plausibility checks (convex,
+//      unmirrored quad of sane area and aspect, inliers spread over the face);
+//   4. planar PnP (IPPE) on the corners projected by the homography, then Levenberg-Marquardt
+//      refinement on all inliers with the known face geometry -> X_CP; checks: in front of the
+//      camera, face towards it, inlier RMS <= max_reprojection_rms_px.
+// A frame without a credible panel gives std::nullopt, never a guess.
+//
+// Covariance (PanelDetection::cov_CP, error (dp_CP_C, dtheta_C)): Gauss-Newton at the final
+// pose, cov = k s^2 (J^T J)^-1, with J the 2N x 6 Jacobian of the inlier reprojections with
+// respect to (dp, dtheta), s^2 = max(sum r^2 / (2N - 6), pixel_sigma_floor_px^2) and
+// k = covariance_inflation, which accounts for feature errors being correlated (shared
+// pyramid level, blur) rather than independent as the formula assumes.
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+#include "core/camera_model.hpp"
+#include "core/detection.hpp"
+#include "core/panel_model.hpp"
+#include "core/vision_model.hpp"
+#include "vision/hamming_matcher.hpp"
+#include "vision/stage_timer.hpp"
+
+namespace valvesim {
+
+/// What happened in the last Detect call, for logs, tests and tuning.
+struct DetectorDiagnostics {
+  bool used_prior = false;       // tracking attempted
+  bool tracked = false;          // the result came from the tracking attempt
+  cv::Rect roi;                  // where ORB ran in the last attempt
+  int keypoints = 0;             // frame keypoints in the last attempt
+  int matches = 0;               // after the ratio test
+  int inliers = 0;               // RANSAC inliers (0 if not reached)
+  const char* reason = "not run";  // "detected" or why not
+};
+
+class PanelDetector {
+ public:
+  /// `template_bgr` covers the panel face as in vision/panel_template.hpp (any size, BGR or
+  /// grey). Throws std::invalid_argument if it is empty or has too few features.
+  PanelDetector(const CameraParams& camera, const PanelParams& panel, const VisionParams& vision,
+                const cv::Mat& template_bgr);
+
+  /// `gray`: 8UC1, camera.height_px x camera.width_px (throws std::invalid_argument if not).
+  /// `prior_X_CP`: predicted panel pose for tracking, or nullopt. Valve angles are not filled
+  /// here (see ValveAngleEstimator). `timer` may be null.
+  std::optional<PanelDetection> Detect(const cv::Mat& gray, const std::optional<Pose3>& prior_X_CP,
+                                       StageTimer* timer = nullptr);
+
+  const DetectorDiagnostics& diagnostics() const { return diag_; }
+  int template_features() const { return static_cast<int>(matcher_.size()); }
+  /// Image positions (px) of the face corners (top-left, top-right, bottom-right,
+  /// bottom-left as seen from the front) for a pose; for ROIs and drawing.
+  std::vector<cv::Point2d> ProjectFaceCorners(const Pose3& X_CP, double grow = 0.0) const;
+
+ private:
+  std::optional<PanelDetection> Attempt(const cv::Mat& gray, const std::optional<Pose3>& prior,
+                                        StageTimer* timer);
+  void ExtractFrameFeatures(const cv::Mat& gray, const cv::Rect& roi);
+  bool FitHomography(cv::Mat* H);
+  bool PlausibleHomography(const cv::Mat& H) const;
+  std::optional<PanelDetection> EstimatePose(const cv::Mat& H);
+
+  CameraParams camera_;
+  PanelParams panel_;
+  VisionParams vision_;
+  cv::Mat K_;
+  cv::Ptr<cv::ORB> frame_orb_;
+  HammingMatcher matcher_;
+  // Per-frame buffers, reused.
+  std::vector<cv::KeyPoint> keypoints_;
+  cv::Mat descriptors_;
+  std::vector<Descriptor256> packed_;
+  std::vector<Eigen::Vector2d> predicted_;
+  std::vector<DescriptorMatch> matches_;
+  std::vector<cv::Point2f> src_P_, dst_px_;
+  std::vector<unsigned char> inlier_mask_;
+  std::vector<cv::Point3d> object_;
+  std::vector<cv::Point2d> image_;
+  DetectorDiagnostics diag_;
+};
+
+/// 6x6 covariance of (dp_CP_C, dtheta_C) from inlier correspondences at pose X_CP, as in the
+/// header comment: k * max(s^2, floor^2) * (J^T J)^-1. Also returns the RMS residual in px.
+/// Requires >= 4 points.
+Mat6 PoseCovariance(const Pose3& X_CP, const CameraParams& camera,
+                    const std::vector<cv::Point3d>& p_P_m, const std::vector<cv::Point2d>& uv_px,
+                    double sigma_floor_px, double inflation, double* rms_px);
+
+}  // namespace valvesim

@@ -1,0 +1,122 @@
+// PanelDetector's pose stage (homography corners -> IPPE -> LM on the inliers) and the
+// pose covariance; see panel_detector.hpp.
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+
+#include "vision/panel_detector.hpp"
+
+namespace valvesim {
+namespace {
+
+Pose3 PoseFromRt(const cv::Mat& rvec, const cv::Mat& tvec) {
+  cv::Mat R;
+  cv::Rodrigues(rvec, R);
+  Mat3 Re;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) Re(r, c) = R.at<double>(r, c);
+  }
+  return MakePose(Re, Vec3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
+}
+
+double RmsReprojection(const std::vector<cv::Point3d>& obj, const std::vector<cv::Point2d>& img,
+                       const cv::Mat& K, const cv::Mat& rvec, const cv::Mat& tvec) {
+  std::vector<cv::Point2d> proj;
+  cv::projectPoints(obj, rvec, tvec, K, cv::noArray(), proj);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < obj.size(); ++i) {
+    const cv::Point2d d = proj[i] - img[i];
+    sum += d.dot(d);
+  }
+  return std::sqrt(sum / static_cast<double>(obj.size()));
+}
+
+}  // namespace
+
+std::optional<PanelDetection> PanelDetector::EstimatePose(const cv::Mat& H) {
+  // 1. IPPE on the four face corners mapped by the homography: both solutions, and the one
+  //    that explains the inliers better.
+  const double w = panel_.width_m / 2;
+  const double h = panel_.height_m / 2;
+  const std::vector<cv::Point3d> corners_P = {{-w, -h, 0}, {w, -h, 0}, {w, h, 0}, {-w, h, 0}};
+  std::vector<cv::Point2d> corners_px;
+  cv::perspectiveTransform(std::vector<cv::Point2d>{{-w, -h}, {w, -h}, {w, h}, {-w, h}},
+                           corners_px, H);
+  object_.clear();
+  image_.clear();
+  for (std::size_t i = 0; i < src_P_.size(); ++i) {
+    if (!inlier_mask_[i]) continue;
+    object_.emplace_back(src_P_[i].x, src_P_[i].y, 0.0);
+    image_.emplace_back(dst_px_[i].x, dst_px_[i].y);
+  }
+  std::vector<cv::Mat> rvecs, tvecs;
+  cv::solvePnPGeneric(corners_P, corners_px, K_, cv::noArray(), rvecs, tvecs, false,
+                      cv::SOLVEPNP_IPPE);
+  if (rvecs.empty()) {
+    diag_.reason = "PnP failed";
+    return std::nullopt;
+  }
+  std::size_t best = 0;
+  double best_rms = 1e300;
+  for (std::size_t i = 0; i < rvecs.size(); ++i) {
+    const double rms = RmsReprojection(object_, image_, K_, rvecs[i], tvecs[i]);
+    if (rms < best_rms) {
+      best_rms = rms;
+      best = i;
+    }
+  }
+  cv::Mat rvec = rvecs[best].clone();
+  cv::Mat tvec = tvecs[best].clone();
+  // 2. Levenberg-Marquardt on every inlier with the known face geometry.
+  cv::solvePnPRefineLM(object_, image_, K_, cv::noArray(), rvec, tvec);
+  PanelDetection d;
+  d.X_CP = PoseFromRt(rvec, tvec);
+  const Vec3 p_CP_C = d.X_CP.translation();
+  if (p_CP_C.z() < camera_.near_m || p_CP_C.norm() > camera_.far_m) {
+    diag_.reason = "pose out of range";
+    return std::nullopt;
+  }
+  if (d.X_CP.linear().col(2).dot(p_CP_C) <= 0.0) {  // z_P points away from the camera
+    diag_.reason = "panel seen from behind";
+    return std::nullopt;
+  }
+  d.cov_CP = PoseCovariance(d.X_CP, camera_, object_, image_, vision_.pixel_sigma_floor_px,
+                            vision_.covariance_inflation, &d.reprojection_rms_px);
+  if (d.reprojection_rms_px > vision_.max_reprojection_rms_px) {
+    diag_.reason = "reprojection error too large";
+    return std::nullopt;
+  }
+  d.inliers = static_cast<int>(object_.size());
+  d.valve_angle_rad.assign(panel_.valves.size(), std::nullopt);
+  diag_.reason = "detected";
+  return d;
+}
+
+Mat6 PoseCovariance(const Pose3& X_CP, const CameraParams& c, const std::vector<cv::Point3d>& p_P,
+                    const std::vector<cv::Point2d>& uv, double sigma_floor_px, double inflation,
+                    double* rms_px) {
+  Mat6 JtJ = Mat6::Zero();
+  double sum_r2 = 0.0;
+  for (std::size_t i = 0; i < p_P.size(); ++i) {
+    const Vec3 a = X_CP.linear() * Vec3(p_P[i].x, p_P[i].y, p_P[i].z);  // R p, about the origin
+    const Vec3 q = a + X_CP.translation();
+    const double iz = 1.0 / q.z();
+    Eigen::Matrix<double, 2, 3> Jp;
+    Jp << c.fx_px * iz, 0.0, -c.fx_px * q.x() * iz * iz, 0.0, c.fy_px * iz,
+        -c.fy_px * q.y() * iz * iz;
+    Eigen::Matrix<double, 3, 6> Jq;
+    Jq << Mat3::Identity(), -Skew(a);  // q = exp(dtheta) R p + t + dp
+    const Eigen::Matrix<double, 2, 6> J = Jp * Jq;
+    JtJ += J.transpose() * J;
+    const double du = c.fx_px * q.x() * iz + c.cx_px - uv[i].x;
+    const double dv = c.fy_px * q.y() * iz + c.cy_px - uv[i].y;
+    sum_r2 += du * du + dv * dv;
+  }
+  const double n = static_cast<double>(p_P.size());
+  if (rms_px) *rms_px = std::sqrt(sum_r2 / n);
+  const double dof = std::max(1.0, 2.0 * n - 6.0);
+  const double s2 = std::max(sum_r2 / dof, sigma_floor_px * sigma_floor_px);
+  const Mat6 cov = inflation * s2 * JtJ.ldlt().solve(Mat6::Identity());
+  return 0.5 * (cov + cov.transpose());
+}
+
+}  // namespace valvesim
