@@ -17,4 +17,10 @@ Mat3 CameraParams::R_BC() const {
 
 Pose3 CameraParams::X_BC() const { return MakePose(R_BC(), mount_position_B_m); }
 
+Mat3 CameraParams::K() const {
+  Mat3 K;
+  K << fx_px, 0.0, cx_px, 0.0, fy_px, cy_px, 0.0, 0.0, 1.0;
+  return K;
+}
+
 }  // namespace valvesim

@@ -28,6 +28,14 @@ struct CameraParams {
   // Noise of the "model" mode's detections (relative panel position and yaw).
   double model_position_noise_m = 0.01;
   double model_yaw_noise_deg = 1.0;
+  // Underwater look of the rendered image. Light from a surface point reaches the camera
+  // attenuated by exp(-attenuation_per_m d) and is replaced by water_rgb (backscatter/fog).
+  Vec3 water_rgb = Vec3(0.05, 0.22, 0.26);   // linear 0..1, also the colour of open water
+  double attenuation_per_m = 0.12;
+  double ambient = 0.45;                     // diffuse daylight from above, 0..1
+  double lamp_intensity = 0.75;              // the vehicle's lamps, at the camera, 0..1
+  double lamp_cone_deg = 50.0;               // lamp half-angle around the optical axis
+  double seabed_depth_m = 9.0;               // seabed plane, z_W (NED, down), m
 
   template <class A>
   void Serialize(A* a) {
@@ -53,11 +61,23 @@ struct CameraParams {
              {.doc = "model mode: panel position noise std, m", .min = 0.0});
     a->Visit("model_yaw_noise_deg", &model_yaw_noise_deg,
              {.doc = "model mode: panel yaw noise std, deg", .min = 0.0});
+    a->Visit("water_rgb", &water_rgb,
+             {.doc = "water colour (fog and background), linear RGB 0..1", .min = 0.0, .max = 1.0});
+    a->Visit("attenuation_per_m", &attenuation_per_m,
+             {.doc = "light attenuation along the line of sight, 1/m", .min = 0.0, .max = 5.0});
+    a->Visit("ambient", &ambient, {.doc = "ambient light, 0..1", .min = 0.0, .max = 2.0});
+    a->Visit("lamp_intensity", &lamp_intensity,
+             {.doc = "lamp at the camera, 0..1", .min = 0.0, .max = 2.0});
+    a->Visit("lamp_cone_deg", &lamp_cone_deg,
+             {.doc = "lamp half-angle about the optical axis, deg", .min = 1.0, .max = 90.0});
+    a->Visit("seabed_depth_m", &seabed_depth_m, {.doc = "seabed plane depth z_W, m"});
   }
 
   /// R_BC: z_C along x_B pitched down by tilt_down_deg, x_C along y_B.
   Mat3 R_BC() const;
   Pose3 X_BC() const;
+  /// Pinhole intrinsic matrix [fx 0 cx; 0 fy cy; 0 0 1], px.
+  Mat3 K() const;
 };
 
 }  // namespace valvesim

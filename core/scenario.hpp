@@ -17,6 +17,7 @@
 #include "core/sensor_model.hpp"
 #include "core/serialize.hpp"
 #include "core/vehicle_model.hpp"
+#include "core/vision_model.hpp"
 
 namespace valvesim {
 
@@ -83,6 +84,7 @@ struct Scenario {
   SensorParams sensors;
   NavigationParams navigation;
   CameraParams camera;
+  VisionParams vision;
   DemonstrationSetParams demonstrations;
   DmpParams dmp;
   OutputParams output;
@@ -102,6 +104,7 @@ struct Scenario {
     a->Visit("sensors", &sensors, {.doc = "navigation sensors"});
     a->Visit("navigation", &navigation, {.doc = "EKF-SLAM: process noise, gates, initial fix"});
     a->Visit("camera", &camera, {.doc = "forward camera"});
+    a->Visit("vision", &vision, {.doc = "panel detector and valve-angle estimator"});
     a->Visit("demonstrations", &demonstrations,
              {.doc = "demonstration files, or how many the pilot records"});
     a->Visit("dmp", &dmp, {.doc = "dynamic movement primitive: learning and reproduction"});
