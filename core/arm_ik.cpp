@@ -314,27 +314,43 @@ ArmJoints ArmIk::ClosestFeasible(const Vec3& p_AE_A, double margin_rad) const {
   return best_q;
 }
 
-ArmJoints ArmIk::ApproachConfiguration(const Vec3& p_AE_A, const Vec3& z_E_A,
-                                       double margin_rad) const {
+double ArmIk::ApproachAtSlew(double slew, const Vec3& p_AE_A, const Vec3& z_E_A, double margin_rad,
+                             ArmJoints* q) const {
   const Window ws = LimitWindow(0, margin_rad);
   const Window we = LimitWindow(1, margin_rad);
   const Window wb = LimitWindow(2, margin_rad);
-  const double rho = std::hypot(p_AE_A.x(), p_AE_A.y());
-  const double heading =
-      rho > 1e-12 ? std::atan2(p_AE_A.y(), p_AE_A.x()) : std::atan2(z_E_A.y(), z_E_A.x());
-  const double s = ClampAngle(heading, ws.lo, ws.hi);
+  const double s = ClampAngle(slew, ws.lo, ws.hi);
   // Desired approach in the slew plane: z_E = (sin phi, 0, cos phi) in the slew link.
   const double zx = std::cos(s) * z_E_A.x() + std::sin(s) * z_E_A.y();
-  double phi = std::atan2(zx, z_E_A.z());
-  phi = ClampAngle(phi, we.lo + wb.lo, we.hi + wb.hi);
+  const double phi = ClampAngle(std::atan2(zx, z_E_A.z()), we.lo + wb.lo, we.hi + wb.hi);
   const double e_lo = std::max(we.lo, phi - wb.hi);
   const double e_hi = std::min(we.hi, phi - wb.lo);
   // With phi fixed the tool runs on a circle of radius |o2| about o1 + Rot(phi) f.
   const Arc arc{o1_ + Rot(phi, f_), r2_, Ang(o2_)};
+  const double rho = std::hypot(p_AE_A.x(), p_AE_A.y());
+  const double heading = std::atan2(p_AE_A.y(), p_AE_A.x());
   const Vec2 target(rho * std::cos(heading - s), p_AE_A.z());
   double e = 0.5 * (e_lo + e_hi), dist2 = kInf;
   ClosestOnArc(arc, target, e_lo, e_hi, &e, &dist2);
-  return {s, e, phi - e, 0.0};
+  *q = ArmJoints(s, e, phi - e, 0.0);
+  const Vec3 z = ApproachAxis_A(*q);
+  return std::atan2(z.cross(z_E_A).norm(), z.dot(z_E_A));
+}
+
+ArmJoints ArmIk::ApproachConfiguration(const Vec3& p_AE_A, const Vec3& z_E_A,
+                                       double margin_rad) const {
+  const double horizontal = std::hypot(z_E_A.x(), z_E_A.y());
+  const double rho = std::hypot(p_AE_A.x(), p_AE_A.y());
+  const double heading = horizontal > 1e-9 ? std::atan2(z_E_A.y(), z_E_A.x())
+                         : rho > 1e-12     ? std::atan2(p_AE_A.y(), p_AE_A.x())
+                                           : 0.0;
+  ArmJoints q_front, q_back;
+  const double err_front = ApproachAtSlew(heading, p_AE_A, z_E_A, margin_rad, &q_front);
+  const double err_back = ApproachAtSlew(heading + kPi, p_AE_A, z_E_A, margin_rad, &q_back);
+  if (std::abs(err_front - err_back) > 1e-12) return err_front < err_back ? q_front : q_back;
+  const double d_front = (ToolPosition_A(q_front) - p_AE_A).squaredNorm();
+  const double d_back = (ToolPosition_A(q_back) - p_AE_A).squaredNorm();
+  return d_front <= d_back ? q_front : q_back;
 }
 
 double ArmIk::RollFor(const ArmJoints& q, const Mat3& R_AE_desired, double roll_reference_rad) {

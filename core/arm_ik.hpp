@@ -73,10 +73,11 @@ class ArmIk {
   /// to p_AE_A (exactly p_AE_A when reachable). Roll 0.
   ArmJoints ClosestFeasible(const Vec3& p_AE_A, double margin_rad) const;
 
-  /// The configuration within the limits (shrunk by margin_rad) whose approach axis is as
-  /// close as possible to z_E_A (unit, in A) in the vertical plane of the slew - the slew
-  /// faces p_AE_A; the remaining heading difference is for the vehicle yaw - and whose tool
-  /// point is then closest to p_AE_A. Roll 0.
+  /// The configuration within the limits (shrunk by margin_rad) that turns the approach axis
+  /// z_E as close as possible to z_E_A (unit, in A) - the slew to its heading, elevation +
+  /// elbow to its pitch - and, among those, puts E closest to p_AE_A. Of the two slews that
+  /// give a heading (facing it, or turned by pi with the tool pointing back), the one with the
+  /// smaller approach error wins. When z_E_A is vertical the slew faces p_AE_A. Roll 0.
   ArmJoints ApproachConfiguration(const Vec3& p_AE_A, const Vec3& z_E_A, double margin_rad) const;
 
   /// The roll angle, nearest roll_reference_rad modulo 2 pi, that turns the jaws of the arm in
@@ -108,6 +109,9 @@ class ArmIk {
   // Squared planar distance from `target` to the closest reachable point (e, b).
   double ClosestPlanar(const Eigen::Vector2d& target, const Window& we, const Window& wb, double* e,
                        double* b) const;
+  // ApproachConfiguration for one slew candidate; returns the approach error, rad.
+  double ApproachAtSlew(double slew, const Vec3& p_AE_A, const Vec3& z_E_A, double margin_rad,
+                        ArmJoints* q) const;
 
   ArmParams arm_;
   std::array<bool, 3> continuous_{};
