@@ -15,6 +15,7 @@ struct ValveParams {
   double initial_angle_deg = 0.0;        // cross-bar angle from x_P about z_P
   double breakaway_torque_Nm = 1.5;      // static friction: below it the valve does not move
   double viscous_Nm_s_rad = 0.5;         // viscous friction once turning
+  double inertia_kgm2 = 0.01;            // handle, stem and mechanism about the stem axis
   bool has_end_stops = false;
   double min_angle_deg = -180.0;         // end stops (when has_end_stops)
   double max_angle_deg = 180.0;
@@ -28,6 +29,9 @@ struct ValveParams {
              {.doc = "static friction torque, N m", .min = 0.0});
     a->Visit("viscous_Nm_s_rad", &viscous_Nm_s_rad,
              {.doc = "viscous friction, N m s/rad", .min = 0.0});
+    a->Visit("inertia_kgm2", &inertia_kgm2,
+             {.doc = "rotational inertia about the stem (handle + stem + mechanism), kg m^2",
+              .min = 0.0, .exclusive_min = true});
     a->Visit("has_end_stops", &has_end_stops, {.doc = "limit the valve's travel"});
     a->Visit("min_angle_deg", &min_angle_deg, {.doc = "lower end stop, deg"});
     a->Visit("max_angle_deg", &max_angle_deg, {.doc = "upper end stop, deg"});
@@ -48,6 +52,7 @@ struct PanelParams {
   double stem_length_m = 0.11;          // face to cross-bar centre
   double crossbar_length_m = 0.10;
   double crossbar_diameter_m = 0.013;
+  double stem_diameter_m = 0.012;
   std::vector<ValveParams> valves = DefaultValves();
   std::string template_image = "assets/panel_template.png";
 
@@ -63,6 +68,7 @@ struct PanelParams {
              {.doc = "from the face to the cross-bar centre, m", .min = 0.01});
     a->Visit("crossbar_length_m", &crossbar_length_m, {.doc = "T-bar length, m", .min = 0.01});
     a->Visit("crossbar_diameter_m", &crossbar_diameter_m, {.doc = "T-bar diameter, m", .min = 0.002});
+    a->Visit("stem_diameter_m", &stem_diameter_m, {.doc = "valve stem diameter, m", .min = 0.002});
     a->Visit("valves", &valves, {.doc = "the valves on the panel"});
     a->Visit("template_image", &template_image,
              {.doc = "face texture and detector template (PNG)", .is_path = true});

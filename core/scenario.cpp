@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/thruster_allocation.hpp"
+
 #include "core/dmp.hpp"
 
 namespace valvesim {
@@ -79,6 +81,13 @@ std::vector<ScenarioIssue> ValidateScenario(const Scenario& s) {
     if (v.has_end_stops && !(v.min_angle_deg < v.max_angle_deg)) {
       c.Add(path + "/max_angle_deg", "must be > min_angle_deg when has_end_stops");
     }
+    // The viscous friction is applied explicitly: keep viscous * dt / inertia well below 1.
+    if (v.viscous_Nm_s_rad * dt > 0.5 * v.inertia_kgm2) {
+      c.Add(path + "/inertia_kgm2",
+            "must be >= 2 * viscous_Nm_s_rad * sim.physics_dt_s = " +
+                Num(2.0 * v.viscous_Nm_s_rad * dt) +
+                " kg m^2 for the explicit viscous friction to be stable, got " + Num(v.inertia_kgm2));
+    }
   }
 
   c.Joint("/arm/slew", s.arm.slew);
@@ -87,6 +96,12 @@ std::vector<ScenarioIssue> ValidateScenario(const Scenario& s) {
   c.Joint("/arm/roll", s.arm.roll);
   if (!(s.arm.gripper.closed_width_m < s.arm.gripper.open_width_m)) {
     c.Add("/arm/gripper/closed_width_m", "must be < open_width_m");
+  } else if (!(s.arm.gripper.closed_width_m < s.panel.crossbar_diameter_m &&
+               s.panel.crossbar_diameter_m < s.arm.gripper.open_width_m)) {
+    c.Add("/panel/crossbar_diameter_m",
+          "must lie between arm.gripper.closed_width_m (" + Num(s.arm.gripper.closed_width_m) +
+              ") and open_width_m (" + Num(s.arm.gripper.open_width_m) +
+              ") for the jaws to close on the cross-bar, got " + Num(s.panel.crossbar_diameter_m));
   }
 
   const Vec3& ma = s.vehicle.added_mass_kg;
@@ -99,7 +114,13 @@ std::vector<ScenarioIssue> ValidateScenario(const Scenario& s) {
   if (ia.x() != ia.y() || ia.x() != ia.z()) {
     c.Add("/vehicle/added_inertia_kgm2", "must be equal on the three axes");
   }
-  if (s.vehicle.thrusters.empty()) c.Add("/vehicle/thrusters", "must hold at least one thruster");
+  if (s.vehicle.thrusters.empty()) {
+    c.Add("/vehicle/thrusters", "must hold at least one thruster");
+  } else if (const int rank = ControlledRank(s.vehicle.thrusters); rank < 4) {
+    c.Add("/vehicle/thrusters", "must produce surge, sway, heave and yaw independently (rank 4 "
+                                "of the configuration matrix rows X, Y, Z, N), got rank " +
+                                    std::to_string(rank));
+  }
   for (std::size_t i = 0; i < s.vehicle.thrusters.size(); ++i) {
     c.UnitVector("/vehicle/thrusters/" + std::to_string(i) + "/direction_B",
                  s.vehicle.thrusters[i].direction_B);

@@ -39,6 +39,7 @@ struct VehicleParams {
   Vec3 inertia_kgm2 = Vec3(8.0, 8.0, 8.0);           // principal inertia about G, in B axes
   Vec3 p_BoG_B_m = Vec3(0.0, 0.0, 0.05);             // centre of gravity below the buoyancy centre
   double net_buoyancy_N = 0.0;                       // buoyancy minus the weight of vehicle + arm
+  bool trim_for_arm = true;                          // move G horizontally so the vehicle floats level
   Vec3 added_mass_kg = Vec3(49.0, 49.0, 49.0);       // surge, sway, heave added mass
   Vec3 added_inertia_kgm2 = Vec3(0.0, 0.0, 0.0);     // roll, pitch, yaw added inertia
   std::vector<double> linear_damping{0, 0, 0, 130, 130, 130};     // N/(m/s), N m/(rad/s)
@@ -46,6 +47,12 @@ struct VehicleParams {
   std::vector<ThrusterParams> thrusters = Girona500Thrusters();
   double water_density_kg_m3 = 1025.0;
   double gravity_m_s2 = 9.81;
+  // Collision geometry: three hulls (capsules along x_B), two upper ones at y = +-lateral,
+  // z = -vertical and a lower one at y = 0, z = +vertical; ~1.5 x 1.0 x 1.0 m overall.
+  double hull_length_m = 1.4;     // tip to tip
+  double hull_radius_m = 0.15;
+  double hull_lateral_m = 0.3;
+  double hull_vertical_m = 0.25;
   Vec3 initial_position_W_m = Vec3(0.0, 0.0, 5.0);   // B origin in W (NED), m
   Vec3 initial_rpy_deg = Vec3(0.0, 0.0, 0.0);        // roll, pitch, yaw of B in W, deg
 
@@ -59,6 +66,9 @@ struct VehicleParams {
              {.doc = "centre of gravity relative to the centre of buoyancy (B origin), m"});
     a->Visit("net_buoyancy_N", &net_buoyancy_N,
              {.doc = "buoyancy minus total weight (vehicle + arm); > 0 floats up, N"});
+    a->Visit("trim_for_arm", &trim_for_arm,
+             {.doc = "ballast trim: shift the centre of gravity in x, y (B) so that the vehicle "
+                     "with the arm at its initial joint angles floats level"});
     a->Visit("added_mass_kg", &added_mass_kg,
              {.doc = "added mass on surge, sway, heave, kg", .min = 0.0});
     a->Visit("added_inertia_kgm2", &added_inertia_kgm2,
@@ -73,6 +83,15 @@ struct VehicleParams {
     a->Visit("water_density_kg_m3", &water_density_kg_m3,
              {.doc = "sea water density, kg/m^3", .min = 900.0, .max = 1100.0});
     a->Visit("gravity_m_s2", &gravity_m_s2, {.doc = "gravity, m/s^2", .min = 0.0});
+    a->Visit("hull_length_m", &hull_length_m,
+             {.doc = "collision hulls: length along x_B, tip to tip, m", .min = 0.0, .exclusive_min = true});
+    a->Visit("hull_radius_m", &hull_radius_m,
+             {.doc = "collision hulls: radius, m", .min = 0.0, .exclusive_min = true});
+    a->Visit("hull_lateral_m", &hull_lateral_m,
+             {.doc = "collision hulls: |y_B| of the two upper hulls, m", .min = 0.0});
+    a->Visit("hull_vertical_m", &hull_vertical_m,
+             {.doc = "collision hulls: upper hulls at z_B = -this, the lower one at +this, m",
+              .min = 0.0});
     a->Visit("initial_position_W_m", &initial_position_W_m,
              {.doc = "initial vehicle position in W (NED), m"});
     a->Visit("initial_rpy_deg", &initial_rpy_deg,

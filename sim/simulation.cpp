@@ -31,20 +31,17 @@ const std::vector<Column>& ColumnTable() {
       {"u_B_m_s", [](const Simulation& s) { return BodyVelocity(s).x(); }},
       {"v_B_m_s", [](const Simulation& s) { return BodyVelocity(s).y(); }},
       {"w_B_m_s", [](const Simulation& s) { return BodyVelocity(s).z(); }},
+      {"q_slew_rad", [](const Simulation& s) { return s.world().joint_angles()[0]; }},
+      {"q_elevation_rad", [](const Simulation& s) { return s.world().joint_angles()[1]; }},
+      {"q_elbow_rad", [](const Simulation& s) { return s.world().joint_angles()[2]; }},
+      {"q_roll_rad", [](const Simulation& s) { return s.world().joint_angles()[3]; }},
+      {"valve_angle_rad",
+       [](const Simulation& s) { return s.world().valve_angle_rad(s.scenario().task.valve_index); }},
   };
   return kColumns;
 }
 
 }  // namespace
-
-const std::vector<std::string>& Simulation::Columns() {
-  static const std::vector<std::string> kNames = [] {
-    std::vector<std::string> names;
-    for (const Column& c : ColumnTable()) names.emplace_back(c.name);
-    return names;
-  }();
-  return kNames;
-}
 
 Simulation::Simulation(const Scenario& scenario, SimulationHooks hooks)
     : scenario_(scenario), hooks_(hooks), schedule_(scenario), world_(scenario) {
@@ -52,13 +49,18 @@ Simulation::Simulation(const Scenario& scenario, SimulationHooks hooks)
   end_step_ = static_cast<std::int64_t>(std::llround(scenario.sim.duration_s / scenario.sim.physics_dt_s));
   p_WB_start_ = world_.vehicle().X_WB.translation();
   summary_.vehicle_excursion_m = 0.0;
-  row_.resize(ColumnTable().size());
-  if (hooks_.observer) hooks_.observer->OnColumns(Columns());
+  summary_.max_contact_impulse_Ns = 0.0;
+  for (const Column& c : ColumnTable()) columns_.emplace_back(c.name);
+  for (const ThrusterParams& t : scenario.vehicle.thrusters) columns_.push_back("thrust_" + t.name + "_N");
+  row_.resize(columns_.size());
+  events_.reserve(64);
+  if (hooks_.observer) hooks_.observer->OnColumns(columns_);
 }
 
 void Simulation::RunStage(Stage stage) {
   switch (stage) {
     case Stage::kPerturbations:
+      world_.ApplyPerturbations();
       break;
     case Stage::kHydrodynamics:
       world_.ApplyHydrodynamics();
@@ -92,6 +94,12 @@ bool Simulation::Step() {
     }
   }
   ++step_;
+  world_.DrainEvents(&events_);
+  if (hooks_.observer) {
+    for (const Event& e : events_) hooks_.observer->OnEvent(e);
+  }
+  events_.clear();
+  summary_.max_contact_impulse_Ns = world_.contact_stats().max_impulse_Ns;
   summary_.physics_steps = step_;
   summary_.sim_time_s = time_s();
   const double excursion = (world_.vehicle().X_WB.translation() - p_WB_start_).norm();
@@ -110,23 +118,14 @@ const RunSummary& Simulation::Run() {
   return summary_;
 }
 
-SceneState Simulation::scene_state() const {
-  SceneState scene;
-  scene.X_WB = world_.vehicle().X_WB;
-  const ArmParams& arm = scenario_.arm;
-  scene.q_arm = ArmJoints(arm.slew.initial_rad, arm.elevation.initial_rad, arm.elbow.initial_rad,
-                          arm.roll.initial_rad);
-  scene.jaw_gap_m = arm.gripper.open_width_m;
-  for (const ValveParams& v : scenario_.panel.valves) {
-    scene.valve_angle_rad.push_back(DegToRad(v.initial_angle_deg));
-  }
-  return scene;
-}
+SceneState Simulation::scene_state() const { return world_.scene_state(); }
 
 void Simulation::LogRow() {
   if (!hooks_.observer) return;
   const auto& table = ColumnTable();
   for (std::size_t i = 0; i < table.size(); ++i) row_[i] = table[i].get(*this);
+  const std::span<const double> thrusts = world_.thrusts_N();
+  for (std::size_t i = 0; i < thrusts.size(); ++i) row_[table.size() + i] = thrusts[i];
   hooks_.observer->OnRow(row_);
 }
 

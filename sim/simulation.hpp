@@ -33,6 +33,8 @@ class Simulation {
 
   const RunSummary& summary() const { return summary_; }
   const World& world() const { return world_; }
+  World& world() { return world_; }
+  const Scenario& scenario() const { return scenario_; }
   std::int64_t step_index() const { return step_; }
   double time_s() const { return static_cast<double>(step_) * scenario_.sim.physics_dt_s; }
   /// Wall seconds spent per stage (zeros without a clock).
@@ -41,8 +43,9 @@ class Simulation {
   /// What the camera would see now (true state), for the renderer.
   SceneState scene_state() const;
 
-  /// The trajectory columns, with units in their names.
-  static const std::vector<std::string>& Columns();
+  /// The trajectory columns, with units in their names (thrust columns follow the scenario's
+  /// thrusters: thrust_<name>_N).
+  const std::vector<std::string>& columns() const { return columns_; }
 
  private:
   void RunStage(Stage stage);
@@ -59,6 +62,8 @@ class Simulation {
   bool finished_ = false;
   Vec3 p_WB_start_ = Vec3::Zero();
   std::vector<double> row_;
+  std::vector<std::string> columns_;
+  std::vector<Event> events_;  // world events of the step, forwarded to the observer
   std::array<double, kNumStages> stage_seconds_{};
 };
 

@@ -1,101 +1,155 @@
 #include "sim/world.hpp"
 
-#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
-#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
-#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
-#include <BulletDynamics/Featherstone/btMultiBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
-#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-
 #include "core/hydrodynamics.hpp"
-#include "sim/bullet_conversions.hpp"
+#include "sim/world_impl.hpp"
 
 namespace valvesim {
 
-struct World::Impl {
-  const Scenario& scenario;
-  btDefaultCollisionConfiguration collision_config;
-  btCollisionDispatcher dispatcher{&collision_config};
-  btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
-  std::unique_ptr<btMultiBody> vehicle;
-  Vec3 external_force_W = Vec3::Zero();
-  Vec3 current_W = Vec3::Zero();
-  Vec3 p_GB_B = Vec3::Zero();  // B origin seen from the centre of gravity G (Bullet's base frame)
-
-  explicit Impl(const Scenario& s) : scenario(s) {
-    world.setGravity(btVector3(0, 0, 0));
-    const VehicleParams& v = s.vehicle;
-    const double mass = v.mass_kg + v.added_mass_kg.x();
-    const Vec3 inertia = v.inertia_kgm2 + v.added_inertia_kgm2;
-    vehicle = std::make_unique<btMultiBody>(0, mass, ToBt(inertia), /*fixedBase=*/false,
-                                            /*canSleep=*/false);
-    vehicle->setLinearDamping(0.0);  // all damping is hydrodynamic, applied explicitly
-    vehicle->setAngularDamping(0.0);
-    p_GB_B = -v.p_BoG_B_m;
-    const Mat3 R_WB = RotationFromRpy(DegToRad(v.initial_rpy_deg.x()),
-                                      DegToRad(v.initial_rpy_deg.y()),
-                                      DegToRad(v.initial_rpy_deg.z()));
-    const Vec3 p_WG = v.initial_position_W_m + R_WB * v.p_BoG_B_m;
-    vehicle->setBaseWorldTransform(ToBt(MakePose(R_WB, p_WG)));
-    vehicle->finalizeMultiDof();
-    world.addMultiBody(vehicle.get());
+World::Impl::Impl(const Scenario& s)
+    : scenario(s),
+      bullet(s.sim.solver_iterations),
+      vehicle(s, &bullet),
+      panel(s, &bullet),
+      servos(s, &bullet, vehicle.body()),
+      gripper(s, &bullet, &vehicle, &panel),
+      thrusters(s.vehicle, s.seed, s.sim.physics_dt_s),
+      perturbations(s),
+      contacts(s.contacts.event_impulse_Ns, static_cast<int>(s.panel.valves.size())),
+      scratch_commands(s.vehicle.thrusters.size(), 0.0) {
+  const auto loads = ArmLinkLoads_B(s.vehicle, s.arm, InitialJoints(s.arm));
+  for (std::size_t i = 0; i < 4; ++i) link_wet_weight_N[i] = loads[i].wet_weight_N;
+  hull_buoyancy_N = HullBuoyancy_N(s.vehicle, s.arm);
+  vehicle_weight_N = s.vehicle.mass_kg * s.vehicle.gravity_m_s2;
+  events.reserve(64);
+  if (s.vehicle.trim_for_arm) {
+    const Vec3 g = vehicle.p_BoG_B();
+    events.push_back({0.0, "vehicle_trim",
+                      {{"cg_x_B_m", g.x()}, {"cg_y_B_m", g.y()}, {"cg_z_B_m", g.z()}}});
   }
-
-  ~Impl() { world.removeMultiBody(vehicle.get()); }
-
-  Mat3 R_WB() const { return FromBt(vehicle->getWorldToBaseRot().inverse()).matrix(); }
-  Vec3 p_WG() const { return FromBt(vehicle->getBasePos()); }
-  double weight_N() const { return scenario.vehicle.mass_kg * scenario.vehicle.gravity_m_s2; }
-  double buoyancy_N() const { return weight_N() + scenario.vehicle.net_buoyancy_N; }
-
-  void ApplyForces() {
-    const VehicleParams& v = scenario.vehicle;
-    const Mat3 R = R_WB();
-    const Vec3 r_GB_W = R * p_GB_B;  // lever arm from G to the B origin
-    const Vec3 w_W = FromBt(vehicle->getBaseOmega());
-    const Vec3 v_B_W = FromBt(vehicle->getBaseVel()) + w_W.cross(r_GB_W);
-    Vec6 nu_r;
-    nu_r.head<3>() = R.transpose() * (v_B_W - current_W);
-    nu_r.tail<3>() = R.transpose() * w_W;
-    const Vec6 tau_B = DampingWrench_B(v, nu_r);
-
-    // Forces acting at the B origin: damping, buoyancy, external pushes. Weight acts at G.
-    const Vec3 f_at_B_W = R * tau_B.head<3>() + BuoyancyForce_W(buoyancy_N()) + external_force_W;
-    const Vec3 f_weight_W(0.0, 0.0, weight_N());
-    const Vec3 torque_G_W = R * tau_B.tail<3>() + r_GB_W.cross(f_at_B_W);
-    vehicle->addBaseForce(ToBt(Vec3(f_at_B_W + f_weight_W)));
-    vehicle->addBaseTorque(ToBt(torque_G_W));
-    external_force_W.setZero();
-  }
-};
+}
 
 World::World(const Scenario& scenario) : impl_(std::make_unique<Impl>(scenario)) {}
 World::~World() = default;
 
-void World::AddExternalForce_W(const Vec3& f_W) { impl_->external_force_W += f_W; }
-void World::SetCurrent_W(const Vec3& v_current_W) { impl_->current_W = v_current_W; }
+void World::Step() {
+  ApplyPerturbations();
+  ApplyHydrodynamics();
+  StepPhysics();
+}
 
-void World::ApplyHydrodynamics() { impl_->ApplyForces(); }
+void World::ApplyPerturbations() {
+  impl_->perturbations.Update(impl_->step, impl_->vehicle.X_WB().linear(), &impl_->events);
+}
+
+void World::ApplyHydrodynamics() {
+  Impl& m = *impl_;
+  const VehicleParams& v = m.scenario.vehicle;
+  m.thrusters.Step();
+  const Mat3 R_WB = m.vehicle.X_WB().linear();
+  Vec6 nu_r;  // velocity of the B origin relative to the water, and angular velocity, in B
+  nu_r.head<3>() = R_WB.transpose() * (m.vehicle.v_WBo_W() - m.perturbations.current_W());
+  nu_r.tail<3>() = R_WB.transpose() * m.vehicle.w_WB_W();
+  m.vehicle.AddWrenchAtBodyOrigin_B(DampingWrench_B(v, nu_r) + m.thrusters.Wrench_B());
+  // Hull buoyancy and pushes at the B origin; the vehicle's weight at G; links' wet weights.
+  const Vec3 f_at_origin_W =
+      BuoyancyForce_W(m.hull_buoyancy_N) + m.perturbations.force_W() + m.external_force_W;
+  m.vehicle.AddForceAtBodyPoint_W(f_at_origin_W, Vec3::Zero());
+  m.vehicle.AddForceAtBodyPoint_W(Vec3(0.0, 0.0, m.vehicle_weight_N), m.vehicle.p_BoG_B());
+  for (int i = 0; i < 4; ++i) {
+    m.vehicle.AddLinkForce_W(i, Vec3(0.0, 0.0, m.link_wet_weight_N[static_cast<std::size_t>(i)]));
+  }
+  m.external_force_W.setZero();
+  m.panel.ApplyLoads();
+}
 
 void World::StepPhysics() {
-  const double dt = impl_->scenario.sim.physics_dt_s;
-  impl_->world.stepSimulation(dt, /*maxSubSteps=*/0, dt);
-  time_s_ += dt;
+  Impl& m = *impl_;
+  const double dt = m.scenario.sim.physics_dt_s;
+  m.gripper.Step(time_s(), &m.events);
+  m.bullet.world.stepSimulation(dt, /*maxSubSteps=*/0, dt);
+  ++m.step;
+  m.contacts.Scan(&m.bullet.dispatcher, time_s(), &m.events);
+}
+
+void World::SetThrusterCommands(std::span<const double> u) { impl_->thrusters.SetCommands(u); }
+
+AllocationResult World::RequestBodyWrench(const Wrench4& tau_B) {
+  Impl& m = *impl_;
+  const AllocationResult r = m.thrusters.allocator().AllocateCommands(tau_B, m.scratch_commands);
+  m.thrusters.SetCommands(m.scratch_commands);
+  return r;
+}
+
+void World::SetJointTargets(const ArmJoints& q_rad, const ArmJoints& qd_ff_rad_s) {
+  impl_->servos.SetPositionTargets(q_rad, qd_ff_rad_s);
+}
+void World::SetJointVelocityTargets(const ArmJoints& qd_rad_s) {
+  impl_->servos.SetVelocityTargets(qd_rad_s);
+}
+void World::CloseGripper() { impl_->gripper.Close(time_s(), &impl_->events); }
+void World::OpenGripper() { impl_->gripper.Open(time_s(), &impl_->events); }
+void World::AddExternalForce_W(const Vec3& f_W) { impl_->external_force_W += f_W; }
+void World::AddValveTorque(int k, double torque_Nm) { impl_->panel.AddValveTorque(k, torque_Nm); }
+
+std::int64_t World::step_index() const { return impl_->step; }
+double World::time_s() const {
+  return static_cast<double>(impl_->step) * impl_->scenario.sim.physics_dt_s;
 }
 
 VehicleState World::vehicle() const {
   VehicleState s;
-  const Mat3 R = impl_->R_WB();
-  const Vec3 r_GB_W = R * impl_->p_GB_B;
-  s.X_WB = MakePose(R, impl_->p_WG() + r_GB_W);
-  s.w_WB_W = FromBt(impl_->vehicle->getBaseOmega());
-  s.v_WB_W = FromBt(impl_->vehicle->getBaseVel()) + s.w_WB_W.cross(r_GB_W);
+  s.X_WB = impl_->vehicle.X_WB();
+  s.v_WB_W = impl_->vehicle.v_WBo_W();
+  s.w_WB_W = impl_->vehicle.w_WB_W();
   return s;
 }
 
-double World::weight_N() const { return impl_->weight_N(); }
-double World::buoyancy_N() const { return impl_->buoyancy_N(); }
+ArmJoints World::joint_angles() const { return impl_->vehicle.q(); }
+ArmJoints World::joint_rates() const { return impl_->vehicle.qd(); }
+Pose3 World::X_WE() const { return impl_->gripper.X_WE(); }
+int World::num_valves() const { return impl_->panel.num_valves(); }
+double World::valve_angle_rad(int k) const { return impl_->panel.angle_rad(k); }
+double World::valve_rate_rad_s(int k) const { return impl_->panel.rate_rad_s(k); }
+Pose3 World::X_WV(int k) const { return impl_->panel.X_WV(k); }
+const GripperStatus& World::gripper() const { return impl_->gripper.status(); }
+GraspCheck World::CheckGrasp() const { return impl_->gripper.Check(); }
+int World::num_thrusters() const { return impl_->thrusters.size(); }
+std::span<const double> World::thruster_commands() const { return impl_->thrusters.commands(); }
+std::span<const double> World::thrusts_N() const { return impl_->thrusters.thrusts_N(); }
+Vec3 World::current_W() const { return impl_->perturbations.current_W(); }
+const ContactStats& World::contact_stats() const { return impl_->contacts.stats(); }
+
+SceneState World::scene_state() const {
+  SceneState scene;
+  scene.X_WB = impl_->vehicle.X_WB();
+  scene.q_arm = impl_->vehicle.q();
+  scene.jaw_gap_m = impl_->gripper.status().gap_m;
+  scene.valve_angle_rad.resize(static_cast<std::size_t>(num_valves()));
+  for (int k = 0; k < num_valves(); ++k) scene.valve_angle_rad[static_cast<std::size_t>(k)] = valve_angle_rad(k);
+  return scene;
+}
+
+void World::DrainEvents(std::vector<Event>* out) {
+  for (Event& e : impl_->events) out->push_back(std::move(e));
+  impl_->events.clear();
+}
+
+double World::weight_N() const {
+  const Scenario& s = impl_->scenario;
+  double w = impl_->vehicle_weight_N;
+  for (const JointParams* j : s.arm.joints()) w += j->link_mass_kg * s.vehicle.gravity_m_s2;
+  return w;
+}
+
+double World::buoyancy_N() const {
+  double b = impl_->hull_buoyancy_N;
+  for (const JointParams* j : impl_->scenario.arm.joints()) b += j->link_buoyancy_N;
+  return b;
+}
+
+Vec3 World::centre_of_gravity_B() const { return impl_->vehicle.p_BoG_B(); }
+double World::inertial_mass_kg() const { return impl_->vehicle.total_mass_kg(); }
+Vec3 World::system_com_W() const { return impl_->vehicle.system_com_W(); }
+Vec3 World::system_momentum_W() const { return impl_->vehicle.system_momentum_W(); }
 
 }  // namespace valvesim

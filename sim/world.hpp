@@ -1,17 +1,38 @@
 #pragma once
-// The physical world, simulated with Bullet's Featherstone multibody solver: the vehicle as
-// the floating base of one btMultiBody, with weight, buoyancy and hydrodynamic damping applied
-// explicitly every step (Bullet's gravity is off). Model (the scenario) is immutable; Step()
-// changes only the state held here.
+// The physical world, simulated with Bullet's Featherstone multibody solver (double precision):
+//   - the Girona500 as the floating base of one btMultiBody, the ECA 5E arm as its 4 revolute
+//     links (sim/vehicle_multibody.hpp), joint servos and limits (sim/arm_servos.hpp), a
+//     two-jaw gripper with a grasp constraint (sim/gripper.hpp, sim/grasp.hpp);
+//   - hydrostatics, damping on the velocity relative to the current, added mass
+//     (core/hydrodynamics.hpp) and five lagged thrusters (sim/thrusters.hpp);
+//   - the valve panel: a fixed-base multibody whose links are the valves, with breakaway and
+//     viscous friction and optional end stops (sim/panel_multibody.hpp);
+//   - scheduled pushes and the water current (sim/perturbations.hpp);
+//   - collisions of vehicle, arm and jaws with panel and valves (sim/contacts.hpp).
+// Bullet runs in W (NED) with its gravity off; every weight and buoyancy is applied explicitly.
 //
-// Added mass: the three translational added masses are equal on the Girona500, so the added
-// mass matrix is isotropic and commutes with every rotation; it is modelled exactly by adding
-// it to the inertial mass Bullet integrates (the weight still uses the rigid-body mass only).
-// The same holds for the rotational added inertia. Unequal added masses are rejected at load.
+// Frames and units: W NED, B body (x forward, y starboard, z down, origin at the hull's centre
+// of buoyancy), A arm base, E tool centre point, V_k valve k (core/frames.hpp). SI units.
+//
+// One physics step is, in this order (sim/simulation.cpp's stages):
+//   ApplyPerturbations()  pushes and current for the step (events "perturbation_*", "current_*")
+//   ApplyHydrodynamics()  thruster lag, buoyancy, weights, damping, pushes, valve friction
+//   StepPhysics()         jaws and grasp, the Bullet step, contacts (events)
+// Commands (thrusters, joint targets, gripper) hold until changed and act from the next step.
+// The model (the Scenario) is immutable and must outlive the World; the World holds all state.
+// Deterministic: the same scenario gives bit-identical states (no clock, seeded streams).
+#include <cstdint>
 #include <memory>
+#include <span>
+#include <vector>
 
+#include "core/arm_kinematics.hpp"
 #include "core/frames.hpp"
 #include "core/scenario.hpp"
+#include "core/scene.hpp"
+#include "core/thruster_allocation.hpp"
+#include "sim/grasp.hpp"
+#include "sim/run_observer.hpp"
 
 namespace valvesim {
 
@@ -20,41 +41,95 @@ struct VehicleState {
   Pose3 X_WB = Pose3::Identity();  // pose of the body frame B (origin at the buoyancy centre)
   Vec3 v_WB_W = Vec3::Zero();      // velocity of the B origin, W axes, m/s
   Vec3 w_WB_W = Vec3::Zero();      // angular velocity, W axes, rad/s
+  /// Body-frame linear velocity (u, v, w), m/s.
+  Vec3 v_WB_B() const { return X_WB.linear().transpose() * v_WB_W; }
+  /// Body-frame angular velocity (p, q, r), rad/s.
+  Vec3 w_WB_B() const { return X_WB.linear().transpose() * w_WB_W; }
+};
+
+/// Contact statistics between the robot (vehicle, arm, jaws) and the panel and valves. An
+/// impulse is the sum of the normal impulses of one pair of parts in one physics step.
+struct ContactStats {
+  double max_impulse_Ns = 0.0;             // largest so far
+  double last_step_max_impulse_Ns = 0.0;   // largest in the last step
+  std::int64_t events = 0;                 // "contact" events so far
+  int pairs_in_contact = 0;                // pairs with any impulse in the last step
 };
 
 class World {
  public:
+  /// Builds everything at the scenario's initial state. Precondition: the scenario passed
+  /// ValidateScenario (the loader ensures it); aborts on broken invariants.
   explicit World(const Scenario& scenario);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Adds an external force (W axes, N) acting at the B origin for the next step only.
-  void AddExternalForce_W(const Vec3& f_W);
-  /// Water current velocity in W for the damping on the relative velocity.
-  void SetCurrent_W(const Vec3& v_current_W);
-
-  /// Stage "hydrodynamics": accumulates buoyancy, weight, damping and external forces for
-  /// the coming step, from the current state.
+  // --- stages of one physics step, in this order ---
+  void ApplyPerturbations();
   void ApplyHydrodynamics();
-  /// Stage "physics": advances Bullet by one step dt (forces are consumed).
   void StepPhysics();
-  /// Both of the above.
-  void Step() {
-    ApplyHydrodynamics();
-    StepPhysics();
-  }
+  /// All three.
+  void Step();
 
+  // --- commands ---
+  /// Thruster commands in [-1, 1] (clamped), in VehicleParams::thrusters order; thrust of
+  /// thruster i settles at max_thrust_N * u |u| along its direction_B (positive u pushes the
+  /// vehicle along direction_B). Precondition: u.size() == num_thrusters().
+  void SetThrusterCommands(std::span<const double> u);
+  /// Body wrench (X, Y, Z, N) about the B origin, B axes (N, N m), through the allocation
+  /// (core/thruster_allocation.hpp): sets the thruster commands. Returns the saturation scale.
+  AllocationResult RequestBodyWrench(const Wrench4& tau_B);
+  /// Joint position targets (rad; slew, elevation, elbow, roll) with rate feed-forward (rad/s).
+  void SetJointTargets(const ArmJoints& q_rad, const ArmJoints& qd_ff_rad_s = ArmJoints::Zero());
+  /// Joint rate targets (rad/s), no position hold.
+  void SetJointVelocityTargets(const ArmJoints& qd_rad_s);
+  /// Gripper: start closing / opening (the result comes as events and in gripper()).
+  void CloseGripper();
+  void OpenGripper();
+  /// An external force (W axes, N) at the B origin for the next step only (tests, tools).
+  void AddExternalForce_W(const Vec3& f_W);
+  /// An external torque about z_V (N m) on valve k for the next step only (tests).
+  void AddValveTorque(int k, double torque_Nm);
+
+  // --- true state ---
+  std::int64_t step_index() const;
+  double time_s() const;
   VehicleState vehicle() const;
-  double time_s() const { return time_s_; }
-  /// Wet weight and buoyancy actually applied (N), for tests and reports.
-  double weight_N() const;
-  double buoyancy_N() const;
+  ArmJoints joint_angles() const;   // rad
+  ArmJoints joint_rates() const;    // rad/s
+  /// Tool centre point E in W, from the simulated wrist (equals X_WB * X_BA * X_AE(q)).
+  Pose3 X_WE() const;
+  int num_valves() const;
+  double valve_angle_rad(int k) const;  // cross-bar angle from x_P about z_P (continuous)
+  double valve_rate_rad_s(int k) const;
+  Pose3 X_WV(int k) const;              // valve frame V_k in W at its present angle
+  const GripperStatus& gripper() const;
+  /// The grasp test on the present poses, without acting (sim/grasp.hpp).
+  GraspCheck CheckGrasp() const;
+  int num_thrusters() const;
+  std::span<const double> thruster_commands() const;
+  std::span<const double> thrusts_N() const;   // thrust acting now, N
+  Vec3 current_W() const;                       // water velocity in the last step, m/s
+  const ContactStats& contact_stats() const;
+  /// What the camera sees now (true state), for the renderer.
+  SceneState scene_state() const;
+  /// Moves the pending events (in time order) to the end of `out`.
+  void DrainEvents(std::vector<Event>* out);
+
+  // --- mass and hydrostatics facts (constant) ---
+  double weight_N() const;        // vehicle + arm
+  double buoyancy_N() const;      // hull + arm links
+  Vec3 centre_of_gravity_B() const;  // the vehicle's G in use (after trim), B
+  double inertial_mass_kg() const;   // rigid + added + arm links
+  /// Centre of the inertial masses (hull rigid + added mass, arm links), W, m.
+  Vec3 system_com_W() const;
+  /// Linear momentum of the same masses, W, kg m/s.
+  Vec3 system_momentum_W() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  double time_s_ = 0.0;
 };
 
 }  // namespace valvesim

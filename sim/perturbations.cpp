@@ -1,0 +1,100 @@
+#include "sim/perturbations.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace valvesim {
+namespace {
+
+void AddVector(const char* prefix, const Vec3& v, Event* e) {
+  const std::string p(prefix);
+  e->data.emplace_back(p + "_x", v.x());
+  e->data.emplace_back(p + "_y", v.y());
+  e->data.emplace_back(p + "_z", v.z());
+}
+
+}  // namespace
+
+Perturbations::Perturbations(const Scenario& s)
+    : dt_s_(s.sim.physics_dt_s), current_(s.current), rng_(s.seed, "current") {
+  for (const PushParams& p : s.perturbations) {
+    Push push;
+    push.params = p;
+    push.first = std::llround(p.start_s / dt_s_);
+    if (p.type == "impulse") {
+      push.end = push.first + 1;
+      push.force = p.impulse_Ns / dt_s_;
+    } else {
+      push.end = std::max<std::int64_t>(push.first + 1, std::llround((p.start_s + p.duration_s) / dt_s_));
+      push.force = p.force_N;
+    }
+    pushes_.push_back(push);
+  }
+  current_step_index_ = std::llround(current_.step_time_s / dt_s_);
+  if (current_.model == "gauss_markov") {
+    phi_ = std::exp(-dt_s_ / current_.time_constant_s);
+    for (int i = 0; i < 3; ++i) gm_state_[i] = current_.velocity_W_m_s[i] + current_.stddev_m_s[i] * rng_.Normal();
+  }
+}
+
+void Perturbations::Update(std::int64_t step, const Mat3& R_WB, std::vector<Event>* events) {
+  const double t = static_cast<double>(step) * dt_s_;
+  force_W_.setZero();
+  for (std::size_t i = 0; i < pushes_.size(); ++i) {
+    const Push& p = pushes_[i];
+    if (step == p.first) {
+      Event e{t, "perturbation_start", {}};
+      e.data.emplace_back("index", static_cast<std::int64_t>(i));
+      e.data.emplace_back("type", p.params.type);
+      e.data.emplace_back("frame", p.params.frame);
+      if (p.params.type == "impulse") {
+        AddVector("impulse_Ns", p.params.impulse_Ns, &e);
+      } else {
+        AddVector("force_N", p.params.force_N, &e);
+        e.data.emplace_back("duration_s", static_cast<double>(p.end - p.first) * dt_s_);
+      }
+      events->push_back(std::move(e));
+    } else if (step == p.end) {
+      events->push_back({t, "perturbation_end", {{"index", static_cast<std::int64_t>(i)}}});
+    }
+    if (step >= p.first && step < p.end) {
+      force_W_ += p.params.frame == "body" ? Vec3(R_WB * p.force) : p.force;
+    }
+  }
+  UpdateCurrent(step, events);
+}
+
+void Perturbations::UpdateCurrent(std::int64_t step, std::vector<Event>* events) {
+  const double t = static_cast<double>(step) * dt_s_;
+  const std::string& model = current_.model;
+  if (model == "none") {
+    current_W_.setZero();
+    return;
+  }
+  if (step == 0) {
+    Event e{t, "current_start", {{"model", model}}};
+    AddVector("velocity_W_m_s", current_.velocity_W_m_s, &e);
+    events->push_back(std::move(e));
+  }
+  if (model == "constant") {
+    current_W_ = current_.velocity_W_m_s;
+  } else if (model == "step") {
+    if (step == current_step_index_ && step > 0) {
+      Event e{t, "current_step", {}};
+      AddVector("velocity_W_m_s", current_.step_velocity_W_m_s, &e);
+      events->push_back(std::move(e));
+    }
+    current_W_ = step >= current_step_index_ ? current_.step_velocity_W_m_s : current_.velocity_W_m_s;
+  } else {  // gauss_markov
+    if (step > 0) {
+      const double k = std::sqrt(1.0 - phi_ * phi_);
+      for (int i = 0; i < 3; ++i) {
+        const double mean = current_.velocity_W_m_s[i];
+        gm_state_[i] = mean + phi_ * (gm_state_[i] - mean) + current_.stddev_m_s[i] * k * rng_.Normal();
+      }
+    }
+    current_W_ = gm_state_;
+  }
+}
+
+}  // namespace valvesim

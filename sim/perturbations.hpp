@@ -1,0 +1,58 @@
+#pragma once
+// The scheduled disturbances of core/perturbation_model.hpp, turned into a force on the vehicle
+// and a water current, step by step.
+//
+// Timing: physics step n covers [n dt, (n+1) dt). A force push acts on the steps n with
+// round(start/dt) <= n < round((start+duration)/dt) (at least one step); an impulse J acts on
+// the single step round(start/dt) as the force J/dt. Pushes act at the B origin, in W axes or
+// in B axes (then they turn with the vehicle). Events: "perturbation_start" on the first step,
+// "perturbation_end" on the first step without the push; "current_start" at t = 0 for any
+// current model but "none", "current_step" when a step current changes.
+//
+// Current: constant, step, or first-order Gauss-Markov per axis about velocity_W_m_s with
+// correlation time T and stationary std sigma, discretised exactly:
+// x <- mean + phi (x - mean) + sigma sqrt(1 - phi^2) n, phi = exp(-dt/T), n ~ N(0, 1) from the
+// stream "current"; it starts from a draw of the stationary distribution.
+#include <cstdint>
+#include <vector>
+
+#include "core/frames.hpp"
+#include "core/rng.hpp"
+#include "core/scenario.hpp"
+#include "sim/run_observer.hpp"
+
+namespace valvesim {
+
+class Perturbations {
+ public:
+  explicit Perturbations(const Scenario& scenario);
+
+  /// Prepares physics step `step` for a vehicle at attitude R_WB: force and current for it.
+  void Update(std::int64_t step, const Mat3& R_WB, std::vector<Event>* events);
+
+  /// Sum of the pushes acting during the prepared step, W axes, at the B origin, N.
+  const Vec3& force_W() const { return force_W_; }
+  /// Water velocity during the prepared step, W, m/s.
+  const Vec3& current_W() const { return current_W_; }
+
+ private:
+  struct Push {
+    PushParams params;
+    std::int64_t first = 0;  // first step it acts on
+    std::int64_t end = 0;    // first step it no longer acts on
+    Vec3 force = Vec3::Zero();  // N, in params.frame axes
+  };
+  void UpdateCurrent(std::int64_t step, std::vector<Event>* events);
+
+  double dt_s_;
+  std::vector<Push> pushes_;
+  CurrentParams current_;
+  std::int64_t current_step_index_ = 0;
+  double phi_ = 0.0;
+  Rng rng_;
+  Vec3 gm_state_ = Vec3::Zero();
+  Vec3 force_W_ = Vec3::Zero();
+  Vec3 current_W_ = Vec3::Zero();
+};
+
+}  // namespace valvesim
