@@ -1,0 +1,78 @@
+#pragma once
+// The camera tick's hook for the loop (DESIGN.md, loop step 5), in two layers:
+//   VisionPipeline  an image (any source: rendered, a photograph) -> panel pose + valve angles;
+//   CameraPipeline  a SceneState -> rendered frame -> seeded blur/noise -> VisionPipeline.
+// Both are built once per run (template features, GL context) and reuse their buffers.
+// Timings: give a clock with SetClock (e.g. the loop's WallClock) and read timings(); vision
+// never reads a clock itself and its results never depend on one.
+// Determinism: cv::setNumThreads(vision.opencv_threads) is applied when a pipeline is built
+// (process-wide); llvmpipe's threads are pinned by the renderer. Same inputs, same outputs.
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "core/detection.hpp"
+#include "core/scenario.hpp"
+#include "core/scene.hpp"
+#include "vision/image_noise.hpp"
+#include "vision/panel_detector.hpp"
+#include "vision/renderer.hpp"
+#include "vision/stage_timer.hpp"
+#include "vision/valve_angle.hpp"
+
+namespace valvesim {
+
+class VisionPipeline {
+ public:
+  /// `template_bgr`: the panel face texture (vision/panel_template.hpp). Throws
+  /// std::invalid_argument if it is unusable.
+  VisionPipeline(const CameraParams& camera, const PanelParams& panel, const VisionParams& vision,
+                 const cv::Mat& template_bgr);
+
+  /// `image`: BGR or grey, camera.width_px x camera.height_px (throws std::invalid_argument
+  /// otherwise). `prior_X_CP`: predicted panel pose for tracking (e.g. the EKF's), or nullopt.
+  /// Returns the detection with valve_angle_rad filled, or nullopt if the panel is not seen.
+  std::optional<PanelDetection> Analyze(const cv::Mat& image,
+                                        const std::optional<Pose3>& prior_X_CP,
+                                        StageTimer* timer = nullptr);
+
+  const PanelDetector& detector() const { return detector_; }
+  const ValveAngleEstimator& valves() const { return valves_; }
+
+ private:
+  int opencv_threads_;  // pinned before the detector computes the template's features
+  PanelDetector detector_;
+  ValveAngleEstimator valves_;
+  cv::Mat gray_;
+};
+
+class CameraPipeline {
+ public:
+  /// Renderer, noise (seeded from scenario.seed) and vision for the scenario; the template is
+  /// read from scenario.panel.template_image. Throws std::runtime_error if it cannot be read or
+  /// no GL context can be made.
+  explicit CameraPipeline(const Scenario& scenario);
+  CameraPipeline(const Scenario& scenario, const cv::Mat& template_bgr);
+
+  /// Renders the scene, degrades the frame, detects. Valid frame in frame() afterwards.
+  std::optional<PanelDetection> Process(const SceneState& scene,
+                                        const std::optional<Pose3>& prior_X_CP);
+
+  /// Per-stage timing from now on (an empty function switches it off).
+  void SetClock(SecondsClock clock) { clock_ = std::move(clock); }
+  const VisionTimings& timings() const { return timings_; }
+  /// The last frame as the detector saw it (BGR, after noise).
+  const cv::Mat& frame() const { return frame_; }
+  const DetectorDiagnostics& diagnostics() const { return vision_.detector().diagnostics(); }
+  Renderer& renderer() { return renderer_; }
+
+ private:
+  Renderer renderer_;
+  ImageNoise noise_;
+  VisionPipeline vision_;
+  SecondsClock clock_;
+  VisionTimings timings_;
+  cv::Mat frame_;
+};
+
+}  // namespace valvesim

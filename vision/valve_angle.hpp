@@ -1,0 +1,52 @@
+#pragma once
+// T-bar handle angles from one grey image and the panel pose (paper, Sec. III-C, Fig. 7 steps
+// 4-5). For each valve k, the cross-bar lies in the plane z_P = -stem_length_m; the pose gives
+// that plane's homography H_k (plane (x_P, y_P) -> pixels). In the image region around the
+// projected cross-bar centre: Canny edges, HoughLinesP segments, each segment mapped back onto
+// the plane through H_k^-1 (so perspective is undone) and kept only if, on the plane, it is
+// long enough (>= min_line_fraction x crossbar_length_m, <= 1.6x), its line passes within
+// max_line_offset_m of the bar centre and its midpoint within max_midpoint_offset_m of it (this
+// rejects the stem, the boss rim, ticks and texture). The angle is the length-weighted mean of
+// the kept segments' directions on the doubled circle (a T-bar is symmetric), in [0, pi) from
+// x_P about z_P. Unknown (nullopt) when the region leaves the image, the bar is too small in
+// the image, nothing passes, or the kept segments disagree.
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/camera_model.hpp"
+#include "core/panel_model.hpp"
+#include "core/vision_model.hpp"
+
+namespace valvesim {
+
+class ValveAngleEstimator {
+ public:
+  ValveAngleEstimator(const CameraParams& camera, const PanelParams& panel,
+                      const VisionParams& vision);
+
+  /// `gray` 8UC1 of the camera's size; fills one entry per panel valve.
+  void Estimate(const cv::Mat& gray, const Pose3& X_CP, std::vector<std::optional<double>>* angles);
+
+  /// One valve; nullopt if unknown.
+  std::optional<double> EstimateOne(const cv::Mat& gray, const Pose3& X_CP, int k);
+
+  /// Image region searched for valve k (empty if it leaves the image).
+  cv::Rect SearchRegion(const Pose3& X_CP, int k) const;
+
+ private:
+  CameraParams camera_;
+  PanelParams panel_;
+  VisionParams vision_;
+  cv::Mat edges_;
+  std::vector<cv::Vec4i> lines_;
+};
+
+/// Angle folded into [0, pi).
+double FoldHalfTurn(double angle_rad);
+
+/// Smallest difference between two half-turn-periodic angles, in [0, pi/2].
+double HalfTurnDistance(double a_rad, double b_rad);
+
+}  // namespace valvesim
