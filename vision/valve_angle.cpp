@@ -1,10 +1,15 @@
 #include "vision/valve_angle.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
 namespace valvesim {
 namespace {
+
+// Below this mean contrast (grey levels) between the bar and its surroundings, no bar is seen.
+constexpr double kMinBarContrast = 12.0;
 
 /// Homography of the plane z_P = z (points (x_P, y_P)) to pixels.
 Eigen::Matrix3d PlaneHomography(const Mat3& K, const Pose3& X_CP, double z_P) {
@@ -18,6 +23,16 @@ Eigen::Matrix3d PlaneHomography(const Mat3& K, const Pose3& X_CP, double z_P) {
 Eigen::Vector2d Apply(const Eigen::Matrix3d& H, double x, double y) {
   const Vec3 q = H * Vec3(x, y, 1.0);
   return {q.x() / q.z(), q.y() / q.z()};
+}
+
+double Bilinear(const cv::Mat& g, double u, double v) {
+  const int x = static_cast<int>(std::floor(u));
+  const int y = static_cast<int>(std::floor(v));
+  if (x < 0 || y < 0 || x + 1 >= g.cols || y + 1 >= g.rows) return -1.0;
+  const double fx = u - x, fy = v - y;
+  const uchar* r0 = g.ptr<uchar>(y);
+  const uchar* r1 = g.ptr<uchar>(y + 1);
+  return (1 - fy) * ((1 - fx) * r0[x] + fx * r0[x + 1]) + fy * ((1 - fx) * r1[x] + fx * r1[x + 1]);
 }
 
 }  // namespace
@@ -78,9 +93,18 @@ std::optional<double> ValveAngleEstimator::EstimateOne(const cv::Mat& gray, cons
   const Eigen::Matrix3d H = PlaneHomography(camera_.K(), X_CP, -panel_.stem_length_m);
   const Eigen::Matrix3d Hinv = H.inverse();
   cv::Canny(gray(roi), edges_, vision_.canny_low, vision_.canny_high, 3, true);
+  MaskAroundBar(X_CP, k, roi);
   cv::HoughLinesP(edges_, lines_, 1.0, kPi / 360.0, vision_.hough_threshold,
                   0.8 * vision_.min_line_fraction * bar_px, 3.0);
   const Eigen::Vector2d c = panel_.valves[static_cast<std::size_t>(k)].position_P_m;
+  // The stem, seen obliquely, looks like a bar leaving the centre along the image of the face
+  // point: where it is long enough to be mistaken for the handle, that direction is not
+  // permitted (an aligned handle hides the stem and then reads as unknown).
+  const Eigen::Matrix3d H_face = PlaneHomography(camera_.K(), X_CP, 0.0);
+  const Eigen::Vector2d stem_px = Apply(H_face, c.x(), c.y());
+  const Eigen::Vector2d stem = Apply(Hinv, stem_px.x(), stem_px.y()) - c;
+  const bool stem_visible = stem.norm() > 0.25 * L;
+  const double cos_stem_reject = std::cos(DegToRad(12.0));
   double sx = 0.0, sy = 0.0, sw = 0.0;
   for (const cv::Vec4i& l : lines_) {
     const Eigen::Vector2d a = Apply(Hinv, l[0] + roi.x, l[1] + roi.y) - c;
@@ -91,6 +115,7 @@ std::optional<double> ValveAngleEstimator::EstimateOne(const cv::Mat& gray, cons
     const double offset = std::abs(a.x() * d.y() - a.y() * d.x()) / len;  // line to centre
     if (offset > vision_.max_line_offset_m) continue;
     if (((a + b) / 2).norm() > vision_.max_midpoint_offset_m) continue;
+    if (stem_visible && std::abs(d.dot(stem)) / (len * stem.norm()) > cos_stem_reject) continue;
     const double theta = std::atan2(d.y(), d.x());
     sx += len * std::cos(2.0 * theta);
     sy += len * std::sin(2.0 * theta);
@@ -100,7 +125,93 @@ std::optional<double> ValveAngleEstimator::EstimateOne(const cv::Mat& gray, cons
   // Kept segments must agree: a resultant well below their total length means two or more
   // directions (clutter, an occluding jaw) and no trustworthy angle.
   if (std::hypot(sx, sy) < 0.9 * sw) return std::nullopt;
-  return FoldHalfTurn(0.5 * std::atan2(sy, sx));
+  const double theta = 0.5 * std::atan2(sy, sx);
+  // A bar must be there: contrast along the found line, across its best sideways offset.
+  double t = theta;
+  if (RefineByContrast(gray, H, c, &t) < kMinBarContrast) return std::nullopt;
+  return FoldHalfTurn(theta);
+}
+
+void ValveAngleEstimator::MaskAroundBar(const Pose3& X_CP, int k, const cv::Rect& roi) {
+  // Keep edges within 0.6 L of the bar centre on its plane (drops most of the boss rim).
+  const Eigen::Matrix3d H = PlaneHomography(camera_.K(), X_CP, -panel_.stem_length_m);
+  const Eigen::Vector2d c = panel_.valves[static_cast<std::size_t>(k)].position_P_m;
+  const double r = 0.6 * panel_.crossbar_length_m;
+  polygon_.clear();
+  for (int i = 0; i < 24; ++i) {
+    const double a = 2.0 * kPi * i / 24;
+    const Eigen::Vector2d p = Apply(H, c.x() + r * std::cos(a), c.y() + r * std::sin(a));
+    polygon_.emplace_back(static_cast<int>(std::lround(p.x())) - roi.x,
+                          static_cast<int>(std::lround(p.y())) - roi.y);
+  }
+  mask_.create(edges_.size(), CV_8U);
+  mask_.setTo(0);
+  cv::fillConvexPoly(mask_, polygon_.data(), static_cast<int>(polygon_.size()), cv::Scalar(255));
+  cv::bitwise_and(edges_, mask_, edges_);
+}
+
+double ValveAngleEstimator::BarContrast(const cv::Mat& gray, const Eigen::Matrix3d& H,
+                                        const Eigen::Vector2d& c, double theta) const {
+  // Mean |side - centre| intensity over samples along the bar: centre line vs. two lines one
+  // diameter and a half to each side, all on the bar's plane.
+  const double L = panel_.crossbar_length_m;
+  const double off = 1.5 * panel_.crossbar_diameter_m;
+  const Eigen::Vector2d u(std::cos(theta), std::sin(theta));
+  const Eigen::Vector2d n(-u.y(), u.x());
+  double centre = 0.0, side = 0.0;
+  int count = 0;
+  for (int i = -8; i <= 8; ++i) {
+    if (std::abs(i) <= 1) continue;  // the hub, where the stem meets the bar
+    const Eigen::Vector2d p = c + (0.45 * L * i / 8.0) * u;
+    const Eigen::Vector2d q0 = Apply(H, p.x(), p.y());
+    const Eigen::Vector2d q1 = Apply(H, p.x() + off * n.x(), p.y() + off * n.y());
+    const Eigen::Vector2d q2 = Apply(H, p.x() - off * n.x(), p.y() - off * n.y());
+    const double v0 = Bilinear(gray, q0.x(), q0.y());
+    const double v1 = Bilinear(gray, q1.x(), q1.y());
+    const double v2 = Bilinear(gray, q2.x(), q2.y());
+    if (v0 < 0 || v1 < 0 || v2 < 0) continue;
+    centre += v0;
+    side += 0.5 * (v1 + v2);
+    ++count;
+  }
+  return count > 0 ? std::abs(side - centre) / count : 0.0;
+}
+
+double ValveAngleEstimator::RefineByContrast(const cv::Mat& gray, const Eigen::Matrix3d& H,
+                                             const Eigen::Vector2d& c, double* theta) const {
+  // The predicted centre is only as good as the pose (a few mm), so the bar's line is searched
+  // over +-6 deg (0.5 deg steps) and sideways offsets within max_line_offset_m (quarter
+  // diameters); a parabola through the best angle and its neighbours gives the sub-step peak.
+  const double step = DegToRad(0.5);
+  const double dstep = panel_.crossbar_diameter_m / 4.0;
+  const int no = static_cast<int>(vision_.max_line_offset_m / dstep);
+  std::array<double, 25> best_s{};
+  double best = -1.0;
+  for (int j = -no; j <= no; ++j) {
+    std::array<double, 25> s{};
+    double top = -1.0;
+    for (int i = 0; i < 25; ++i) {
+      const double t = *theta + (i - 12) * step;
+      const Eigen::Vector2d n(-std::sin(t), std::cos(t));
+      s[static_cast<std::size_t>(i)] = BarContrast(gray, H, c + j * dstep * n, t);
+      top = std::max(top, s[static_cast<std::size_t>(i)]);
+    }
+    if (top > best) {
+      best = top;
+      best_s = s;
+    }
+  }
+  const auto arg = static_cast<int>(std::max_element(best_s.begin(), best_s.end()) - best_s.begin());
+  double delta = 0.0;
+  if (arg > 0 && arg < 24) {
+    const double a = best_s[static_cast<std::size_t>(arg - 1)];
+    const double b = best_s[static_cast<std::size_t>(arg)];
+    const double d = best_s[static_cast<std::size_t>(arg + 1)];
+    const double den = a - 2 * b + d;
+    if (den < 0.0) delta = 0.5 * (a - d) / den;
+  }
+  *theta += (arg - 12 + delta) * step;
+  return best;
 }
 
 }  // namespace valvesim

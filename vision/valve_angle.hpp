@@ -5,11 +5,15 @@
 // projected cross-bar centre: Canny edges, HoughLinesP segments, each segment mapped back onto
 // the plane through H_k^-1 (so perspective is undone) and kept only if, on the plane, it is
 // long enough (>= min_line_fraction x crossbar_length_m, <= 1.6x), its line passes within
-// max_line_offset_m of the bar centre and its midpoint within max_midpoint_offset_m of it (this
-// rejects the stem, the boss rim, ticks and texture). The angle is the length-weighted mean of
-// the kept segments' directions on the doubled circle (a T-bar is symmetric), in [0, pi) from
-// x_P about z_P. Unknown (nullopt) when the region leaves the image, the bar is too small in
-// the image, nothing passes, or the kept segments disagree.
+// max_line_offset_m of the bar centre and its midpoint within max_midpoint_offset_m of it, and
+// not along the stem's image when the stem is visible (the permissible orientations; this
+// rejects the stem, the boss rim, ticks and texture); edges farther than 0.6 L from the bar
+// centre (on its plane) are masked first. The angle is the length-weighted mean of the kept
+// segments' directions on the doubled circle (a T-bar is symmetric), in [0, pi) from x_P about
+// z_P, accepted only if the segments agree and a bar is really there (its contrast against
+// the sides along that line, searched over +-6 deg and sideways offsets, >= 12 grey levels).
+// Unknown (nullopt) when the region leaves the image, the bar is too small in the image,
+// nothing passes, the segments disagree, or there is no contrast.
 #include <optional>
 #include <vector>
 
@@ -36,10 +40,18 @@ class ValveAngleEstimator {
   cv::Rect SearchRegion(const Pose3& X_CP, int k) const;
 
  private:
+  void MaskAroundBar(const Pose3& X_CP, int k, const cv::Rect& roi);
+  double BarContrast(const cv::Mat& gray, const Eigen::Matrix3d& H, const Eigen::Vector2d& c,
+                     double theta) const;
+  double RefineByContrast(const cv::Mat& gray, const Eigen::Matrix3d& H,
+                          const Eigen::Vector2d& c, double* theta) const;
+
   CameraParams camera_;
   PanelParams panel_;
   VisionParams vision_;
   cv::Mat edges_;
+  cv::Mat mask_;
+  std::vector<cv::Point> polygon_;
   std::vector<cv::Vec4i> lines_;
 };
 
