@@ -25,7 +25,7 @@ struct VelocityControllerParams {
   // ~153 kg surge/sway/heave mass (vehicle + added mass + arm), softer on yaw, whose strong
   // hydrodynamic damping already dominates.
   std::vector<double> kp{300.0, 300.0, 300.0, 100.0};  // N/(m/s); N m/(rad/s) for r
-  std::vector<double> ki{150.0, 150.0, 150.0, 50.0};   // N/m; N m/rad for r
+  std::vector<double> ki{150.0, 150.0, 150.0, 200.0};  // N/m; N m/rad for r
   std::vector<double> kd{0.0, 0.0, 0.0, 0.0};          // N/(m/s^2), on the measurement
   std::vector<double> max_wrench{300.0, 150.0, 300.0, 75.0};  // |X|, |Y|, |Z| N; |N| N m
   bool damping_feedforward = true;  // add the model's damping at the setpoint
