@@ -40,6 +40,23 @@ int main(int argc, char** argv) {
   template_cmd->add_option("--scenario", template_opts.scenario, "Panel geometry from this scenario");
   template_cmd->add_option("--width", template_opts.width_px, "Width, px")->capture_default_str();
 
+  RenderOptions render_opts;
+  auto* render_cmd = app.add_subcommand("render", "Write what the camera sees in a scenario (PNG)");
+  render_cmd->add_option("scenario", render_opts.scenario, "Scenario file")->required();
+  render_cmd->add_option("-o,--out", render_opts.out_file, "Output PNG")->capture_default_str();
+  render_cmd->add_option("--at", render_opts.at_s, "Simulated time of the frame, s")
+      ->capture_default_str();
+  render_cmd->add_option("--set", render_opts.overrides, "Override a field as in run");
+  render_cmd->add_flag("--annotate", render_opts.annotate, "Draw the detection on the frame");
+
+  DetectOptions detect_opts;
+  auto* detect_cmd = app.add_subcommand("detect", "Detect the panel and valve angles in an image; "
+                                                  "print JSON");
+  detect_cmd->add_option("image", detect_opts.image, "Image file (PNG, JPEG, ...)")->required();
+  detect_cmd->add_option("--template", detect_opts.template_file, "Panel template PNG");
+  detect_cmd->add_option("--camera", detect_opts.camera_file, "Camera JSON (CameraParams fields)");
+  detect_cmd->add_option("-o,--annotated", detect_opts.annotated_out, "Write the annotated image");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -52,6 +69,8 @@ int main(int argc, char** argv) {
     if (*validate_cmd) return ValidateCommand(validate_files, validate_overrides, std::cout);
     if (*schema_cmd) return SchemaCommand(schema_out, std::cout);
     if (*template_cmd) return TemplateCommand(template_opts, std::cout);
+    if (*render_cmd) return RenderCommand(render_opts, std::cout);
+    if (*detect_cmd) return DetectCommand(detect_opts, std::cout);
   } catch (const ScenarioError& e) {
     std::cerr << "valvesim: bad input:\n" << e.what() << "\n";
     return kExitBadInput;

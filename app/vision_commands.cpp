@@ -3,9 +3,15 @@
 #include <opencv2/imgcodecs.hpp>
 #include <ostream>
 
+#include "scenarios/json_archive.hpp"
+
 #include "app/commands.hpp"
 #include "scenarios/scenario_io.hpp"
+#include "sim/simulation.hpp"
 #include "vision/panel_template.hpp"
+#include "vision/camera_pipeline.hpp"
+#include "vision/draw_detection.hpp"
+#include "vision/renderer.hpp"
 
 namespace valvesim {
 namespace {
@@ -20,7 +26,108 @@ void WritePng(const fs::path& file, const cv::Mat& image) {
   }
 }
 
+cv::Mat ReadImage(const fs::path& file, const char* what) {
+  cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
+  if (img.empty()) {
+    throw UsageError(std::string("cannot read the ") + what + " " + file.string() +
+                     " (missing, or not an image OpenCV can decode)");
+  }
+  return img;
+}
+
+CameraParams ReadCamera(const fs::path& file) {
+  const std::string text = ReadTextFile(file);
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw ScenarioError(file.string(), {{"", std::string("invalid JSON: ") + e.what()}});
+  }
+  std::vector<LoadError> errors;
+  CameraParams camera;
+  JsonReader reader(file.parent_path(), &errors);
+  reader.Read(j, &camera);
+  if (!errors.empty()) throw ScenarioError(file.string(), std::move(errors));
+  return camera;
+}
+
+/// The camera for an image: from --camera (its size must match), else the default camera
+/// with its intrinsics scaled to the image width.
+CameraParams CameraForImage(const DetectOptions& o, const cv::Mat& img, bool* scaled) {
+  *scaled = o.camera_file.empty();
+  if (!o.camera_file.empty()) {
+    CameraParams c = ReadCamera(o.camera_file);
+    if (c.width_px != img.cols || c.height_px != img.rows) {
+      throw UsageError("the camera in " + o.camera_file.string() + " is " +
+                       std::to_string(c.width_px) + "x" + std::to_string(c.height_px) +
+                       " px but the image " + o.image.string() + " is " + std::to_string(img.cols) +
+                       "x" + std::to_string(img.rows) + " px");
+    }
+    return c;
+  }
+  CameraParams c;
+  const double s = static_cast<double>(img.cols) / c.width_px;
+  c.fx_px *= s;
+  c.fy_px *= s;
+  c.cx_px = (c.cx_px + 0.5) * s - 0.5;
+  c.cy_px = (c.cy_px + 0.5) * s - 0.5 + 0.5 * (img.rows - c.height_px * s);
+  c.width_px = img.cols;
+  c.height_px = img.rows;
+  return c;
+}
+
+Json DetectionToJson(const std::optional<PanelDetection>& d, const DetectorDiagnostics& diag) {
+  Json j = Json::object();
+  j["detected"] = d.has_value();
+  j["reason"] = diag.reason;
+  j["keypoints"] = diag.keypoints;
+  j["matches"] = diag.matches;
+  if (!d) return j;
+  const Vec3 p = d->X_CP.translation();
+  const Eigen::Quaterniond q(d->X_CP.linear());
+  j["inliers"] = d->inliers;
+  j["reprojection_rms_px"] = d->reprojection_rms_px;
+  j["p_CP_C_m"] = Json::array({p.x(), p.y(), p.z()});
+  j["q_CP_wxyz"] = Json::array({q.w(), q.x(), q.y(), q.z()});
+  Json angles = Json::array();
+  for (const auto& a : d->valve_angle_rad) angles.push_back(a ? Json(RadToDeg(*a)) : Json(nullptr));
+  j["valve_angle_deg"] = angles;
+  Json cov = Json::array();
+  for (int r = 0; r < 6; ++r) {
+    Json row = Json::array();
+    for (int c = 0; c < 6; ++c) row.push_back(d->cov_CP(r, c));
+    cov.push_back(row);
+  }
+  j["cov_CP"] = cov;
+  return j;
+}
+
 }  // namespace
+
+int DetectCommand(const DetectOptions& options, std::ostream& out) {
+  const cv::Mat image = ReadImage(options.image, "image");
+  const fs::path tpl_file = options.template_file.empty()
+                                ? DataDir() / "assets" / "panel_template.png"
+                                : options.template_file;
+  const cv::Mat tpl = ReadImage(tpl_file, "panel template");
+  bool scaled = false;
+  const CameraParams camera = CameraForImage(options, image, &scaled);
+  const PanelParams panel;
+  VisionPipeline vision(camera, panel, VisionParams{}, tpl);
+  const std::optional<PanelDetection> d = vision.Analyze(image, std::nullopt);
+  Json j = Json::object();
+  j["image"] = options.image.string();
+  j["intrinsics"] = scaled ? "default camera scaled to the image" : options.camera_file.string();
+  const Json result = DetectionToJson(d, vision.detector().diagnostics());
+  for (const auto& item : result.items()) {
+    j[item.key()] = item.value();
+  }
+  if (!options.annotated_out.empty()) {
+    WritePng(options.annotated_out, DrawDetection(image, d, camera, panel));
+  }
+  out << j.dump(2) << "\n";
+  return kExitSuccess;
+}
 
 int TemplateCommand(const TemplateOptions& options, std::ostream& out) {
   PanelParams panel;
@@ -33,6 +140,28 @@ int TemplateCommand(const TemplateOptions& options, std::ostream& out) {
   WritePng(options.out_file, image);
   out << "wrote " << options.out_file.string() << " (" << image.cols << "x" << image.rows
       << " px)\n";
+  return kExitSuccess;
+}
+
+int RenderCommand(const RenderOptions& options, std::ostream& out) {
+  LoadOptions load;
+  load.data_dir = DataDir();
+  load.overrides = options.overrides;
+  const Scenario scenario = LoadScenarioFile(options.scenario, load);
+  if (options.at_s < 0.0 || options.at_s > scenario.sim.duration_s) {
+    throw UsageError("--at must be in [0, sim.duration_s = " + std::to_string(scenario.sim.duration_s) +
+                     "] s, got " + std::to_string(options.at_s));
+  }
+  Simulation sim(scenario, {});
+  while (sim.time_s() + 0.5 * scenario.sim.physics_dt_s < options.at_s && sim.Step()) {
+  }
+  CameraPipeline camera(scenario);
+  const std::optional<PanelDetection> d = camera.Process(sim.scene_state(), std::nullopt);
+  const cv::Mat& frame = camera.frame();
+  WritePng(options.out_file,
+           options.annotate ? DrawDetection(frame, d, scenario.camera, scenario.panel) : frame);
+  out << "wrote " << options.out_file.string() << " (t = " << sim.time_s() << " s, " << frame.cols
+      << "x" << frame.rows << " px)\n";
   return kExitSuccess;
 }
 

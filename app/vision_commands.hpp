@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace valvesim {
 
@@ -15,5 +17,27 @@ struct TemplateOptions {
   int width_px = 800;
 };
 int TemplateCommand(const TemplateOptions& options, std::ostream& out);
+
+struct RenderOptions {
+  std::filesystem::path scenario;      // required
+  std::filesystem::path out_file = "frame.png";
+  double at_s = 0.0;                   // simulated time of the frame
+  std::vector<std::string> overrides;  // --set path=value
+  bool annotate = false;               // run the detector and draw its result on the frame
+};
+/// Steps the scenario's simulation to `at_s`, renders the camera view (with the scenario's
+/// image noise and blur) and writes it as PNG.
+int RenderCommand(const RenderOptions& options, std::ostream& out);
+
+struct DetectOptions {
+  std::filesystem::path image;          // required: any image file (rendered or a photograph)
+  std::filesystem::path template_file;  // empty: the shipped assets/panel_template.png
+  std::filesystem::path camera_file;    // JSON object with CameraParams fields; empty: the
+                                        // default camera, intrinsics scaled to the image size
+  std::filesystem::path annotated_out;  // optional: write the annotated image here
+};
+/// Runs the vision pipeline (panel pose + valve angles) on an image file and prints the
+/// result as JSON on `out`. Exit 0 whether or not the panel is found (see "detected").
+int DetectCommand(const DetectOptions& options, std::ostream& out);
 
 }  // namespace valvesim

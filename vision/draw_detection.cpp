@@ -1,0 +1,69 @@
+#include "vision/draw_detection.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+
+namespace valvesim {
+namespace {
+
+cv::Point Project(const CameraParams& c, const Pose3& X_CP, const Vec3& p_P) {
+  const Vec3 q = X_CP * p_P;
+  const double z = std::max(q.z(), 1e-6);
+  return {static_cast<int>(std::lround(c.fx_px * q.x() / z + c.cx_px)),
+          static_cast<int>(std::lround(c.fy_px * q.y() / z + c.cy_px))};
+}
+
+void Status(cv::Mat* img, const std::string& text, const cv::Scalar& colour) {
+  cv::putText(*img, text, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3,
+              cv::LINE_AA);
+  cv::putText(*img, text, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1, cv::LINE_AA);
+}
+
+}  // namespace
+
+cv::Mat DrawDetection(const cv::Mat& frame, const std::optional<PanelDetection>& detection,
+                      const CameraParams& camera, const PanelParams& panel) {
+  cv::Mat img;
+  if (frame.channels() == 1) {
+    cv::cvtColor(frame, img, cv::COLOR_GRAY2BGR);
+  } else {
+    img = frame.clone();
+  }
+  if (!detection) {
+    Status(&img, "no panel", cv::Scalar(0, 0, 255));
+    return img;
+  }
+  const Pose3& X = detection->X_CP;
+  const double w = panel.width_m / 2, h = panel.height_m / 2;
+  const std::vector<cv::Point> outline = {Project(camera, X, {-w, -h, 0}), Project(camera, X, {w, -h, 0}),
+                                          Project(camera, X, {w, h, 0}), Project(camera, X, {-w, h, 0})};
+  cv::polylines(img, outline, true, cv::Scalar(0, 255, 0), 2, cv::LINE_AA);
+  const cv::Point o = Project(camera, X, Vec3::Zero());
+  const double a = 0.1;
+  cv::line(img, o, Project(camera, X, {a, 0, 0}), cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+  cv::line(img, o, Project(camera, X, {0, a, 0}), cv::Scalar(0, 255, 0), 2, cv::LINE_AA);
+  cv::line(img, o, Project(camera, X, {0, 0, -a}), cv::Scalar(255, 0, 0), 2, cv::LINE_AA);
+  for (std::size_t k = 0; k < panel.valves.size(); ++k) {
+    const Eigen::Vector2d c = panel.valves[k].position_P_m;
+    const double z = -panel.stem_length_m;
+    const std::optional<double> angle =
+        k < detection->valve_angle_rad.size() ? detection->valve_angle_rad[k] : std::nullopt;
+    const double r = panel.crossbar_length_m / 2;
+    if (angle) {
+      const Vec3 u(std::cos(*angle) * r, std::sin(*angle) * r, 0.0);
+      cv::line(img, Project(camera, X, Vec3(c.x(), c.y(), z) - u),
+               Project(camera, X, Vec3(c.x(), c.y(), z) + u), cv::Scalar(0, 255, 255), 2, cv::LINE_AA);
+    } else {
+      const cv::Point p = Project(camera, X, Vec3(c.x(), c.y(), z));
+      cv::drawMarker(img, p, cv::Scalar(160, 160, 160), cv::MARKER_TILTED_CROSS, 10, 2);
+    }
+  }
+  char text[160];
+  std::snprintf(text, sizeof text, "panel: %d inliers, rms %.2f px, %.2f m", detection->inliers,
+                detection->reprojection_rms_px, X.translation().norm());
+  Status(&img, text, cv::Scalar(0, 255, 0));
+  return img;
+}
+
+}  // namespace valvesim

@@ -1,0 +1,20 @@
+#pragma once
+// An annotated copy of a camera frame for saved frames and debugging: the detected panel
+// outline and axes (x_P red, y_P green, z_P blue from the face centre), each valve's measured
+// handle angle drawn on its cross-bar plane (yellow; grey cross when unknown), and a status
+// line (inliers, reprojection RMS, distance), or "no panel" when nothing was detected.
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "core/camera_model.hpp"
+#include "core/detection.hpp"
+#include "core/panel_model.hpp"
+
+namespace valvesim {
+
+/// `frame`: BGR or grey 8-bit; returns a new BGR image of the same size.
+cv::Mat DrawDetection(const cv::Mat& frame, const std::optional<PanelDetection>& detection,
+                      const CameraParams& camera, const PanelParams& panel);
+
+}  // namespace valvesim
