@@ -41,7 +41,7 @@ std::vector<std::string_view> SplitFields(std::string_view line) {
 
 std::string Quote(std::string_view s) {
   std::string q = "\"";
-  q += s.size() > 40 ? std::string(s.substr(0, 37)) + "..." : std::string(s);
+  q += s.size() > 80 ? std::string(s.substr(0, 77)) + "..." : std::string(s);
   return q + "\"";
 }
 

@@ -105,5 +105,38 @@ TEST(DemonstrationIo, MissingFileAndBadWritesAreReported) {
             1);
 }
 
+// The scenario lists demonstration files relative to itself; missing ones are errors with
+// their JSON pointer.
+TEST(DemonstrationIo, ScenarioFilesResolveAgainstTheScenarioFolder) {
+  TempDir dir;
+  std::filesystem::create_directories(dir / "demos");
+  WriteDemonstrationCsv(dir / "demos" / "a.csv", testing::SyntheticDemos().front());
+  LoadOptions options;
+  options.data_dir = testing::SourceDir();
+  const auto file = dir.Write("s.json", R"({"demonstrations": {"files": ["demos/a.csv"]}})");
+  const Scenario s = LoadScenarioFile(file, options);
+  ASSERT_EQ(s.demonstrations.files.size(), 1u);
+  EXPECT_EQ(ReadDemonstrationCsv(s.demonstrations.files[0]).size(), 400u);
+  const auto bad =
+      dir.Write("b.json", R"({"demonstrations": {"files": ["demos/a.csv", "x.csv"]}})");
+  try {
+    LoadScenarioFile(bad, options);
+    FAIL() << "no exception";
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(bad.string() + ": /demonstrations/files/1: file not found: " +
+                                    (dir / "x.csv").string()));
+  }
+  const auto none = dir.Write("c.json", R"({"demonstrations": {"pilot_count": 0}})");
+  try {
+    LoadScenarioFile(none, options);
+    FAIL() << "no exception";
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(none.string() +
+                                    ": /demonstrations/pilot_count: "
+                                    "`demonstrations.pilot_count >= 1` when demonstrations.files "
+                                    "is empty, got 0"));
+  }
+}
+
 }  // namespace
 }  // namespace valvesim
