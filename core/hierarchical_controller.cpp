@@ -59,6 +59,13 @@ void HierarchicalController::Reset(const Pose3& X_WB) {
   level_switches_ = 0;
 }
 
+ArmJoints HierarchicalController::FallbackConfiguration(const DesiredEePose& target,
+                                                        const Plan& plan, double margin_rad) const {
+  return target.align_approach
+             ? ik_.ApproachConfiguration(plan.p_AE_A, plan.R_AE.col(2), margin_rad)
+             : ik_.ClosestFeasible(plan.p_AE_A, margin_rad);
+}
+
 void HierarchicalController::PlanArm(const DesiredEePose& target, const ArmJoints& q,
                                      Plan* plan) const {
   const Pose3 X_AE_target = X_BA_.inverse() * target.X_BE;
@@ -66,24 +73,29 @@ void HierarchicalController::PlanArm(const DesiredEePose& target, const ArmJoint
   plan->R_AE = X_AE_target.linear();
   const Vec3 z_desired = plan->R_AE.col(2);
   plan->exact = ik_.Solve(plan->p_AE_A, 0.0, q[0], q[3]);
-  const bool from_vehicle = level_ == ControlLevel::kVehicleReach;
-  plan->reach_ok =
-      plan->exact.count > 0 &&
-      (!from_vehicle || ik_.Solve(plan->p_AE_A, params_.ik_enter_margin_rad, q[0], q[3]).count > 0);
   if (plan->exact.count > 0) {
     plan->q_ik = plan->exact.q[ArmIk::ClosestIndex(plan->exact, q)];
     plan->approach_error_rad = AngleBetween(ApproachAxis_A(plan->q_ik), z_desired);
   }
-  const double threshold_deg =
-      level_ == ControlLevel::kArm ? params_.align_enter_deg : params_.align_exit_deg;
+  // Leaving the vehicle level takes margin to the limits and, when aligning, an IK solution
+  // whose approach is about the one the arm holds already (else the arm would swing to the IK
+  // configuration and back while the vehicle finishes the alignment).
+  const bool from_vehicle = level_ == ControlLevel::kVehicleReach;
+  plan->reach_ok =
+      plan->exact.count > 0 &&
+      (!from_vehicle ||
+       (ik_.Solve(plan->p_AE_A, params_.ik_enter_margin_rad, q[0], q[3]).count > 0 &&
+        (!target.align_approach || plan->approach_error_rad <= DegToRad(params_.align_enter_deg))));
+  const double threshold_deg = level_ == ControlLevel::kArm && !target.align_now
+                                   ? params_.align_enter_deg
+                                   : params_.align_exit_deg;
   const bool misaligned =
       target.align_approach && plan->approach_error_rad > DegToRad(threshold_deg);
   if (!plan->reach_ok) {
+    // The arm waits at the configuration nearest the target within the exact limits; the
+    // vehicle works toward the same kind of configuration with goal_margin_rad to spare.
     plan->level = ControlLevel::kVehicleReach;
-    plan->q_target =
-        target.align_approach
-            ? ik_.ApproachConfiguration(plan->p_AE_A, z_desired, params_.goal_margin_rad)
-            : ik_.ClosestFeasible(plan->p_AE_A, params_.goal_margin_rad);
+    plan->q_target = FallbackConfiguration(target, *plan, 0.0);
   } else {
     plan->level = misaligned ? ControlLevel::kVehicleAlign : ControlLevel::kArm;
     plan->q_target = plan->q_ik;
@@ -96,17 +108,21 @@ void HierarchicalController::PlanVehicle(const DesiredEePose& target, const Plan
   // The arm configuration the vehicle works toward: where it will put E (the vehicle brings
   // the target there) and, when aligning, the slew that realises the approach heading (the
   // vehicle turns until that slew is approach_slew_rad).
-  ArmJoints goal = plan.q_target;
-  double gain = params_.reach_gain_1_s;
-  if (plan.level == ControlLevel::kVehicleAlign) {
-    goal = ik_.ApproachConfiguration(plan.p_AE_A, plan.R_AE.col(2), params_.goal_margin_rad);
-    gain = params_.align_gain_1_s;
-  }
+  const ArmJoints goal = FallbackConfiguration(target, plan, params_.goal_margin_rad);
+  const double gain =
+      plan.level == ControlLevel::kVehicleAlign ? params_.align_gain_1_s : params_.reach_gain_1_s;
   BodyVelocity nu = BodyVelocity::Zero();
   // R_BA = I: a difference of positions in A is the same vector in B.
   nu.head<3>() = gain * (plan.p_AE_A - ik_.ToolPosition_A(goal));
   if (target.align_approach) {
-    nu[3] = params_.yaw_gain_1_s * WrapAngle(goal[0] - params_.approach_slew_rad);
+    // Turn about the vertical through the target, not about B's origin: the target then stays
+    // put in B (the arm need not move) while its desired heading in B turns toward
+    // approach_slew_rad. Turning about B's origin would first swing the achieved approach the
+    // wrong way (the slew over-compensates the swing of the target).
+    const double r = params_.yaw_gain_1_s * WrapAngle(goal[0] - params_.approach_slew_rad);
+    const Vec3 p_BT_B = X_BA_ * plan.p_AE_A;
+    nu.head<3>() += r * Vec3(p_BT_B.y(), -p_BT_B.x(), 0.0);  // -(r z) x p_BT_B
+    nu[3] = r;
   }
   out->nu_B = Saturate(nu);
 }
@@ -120,13 +136,12 @@ BodyVelocity HierarchicalController::HoldVelocity(const Pose3& X_WB) const {
 }
 
 BodyVelocity HierarchicalController::Saturate(const BodyVelocity& nu) const {
-  const double scale =
-      std::max({1.0, std::abs(nu[0]) / params_.max_surge_m_s,
-                std::abs(nu[1]) / params_.max_sway_m_s, std::abs(nu[2]) / params_.max_heave_m_s});
-  BodyVelocity out = nu;
-  out.head<3>() /= scale;
-  out[3] = std::clamp(nu[3], -params_.max_yaw_rate_rad_s, params_.max_yaw_rate_rad_s);
-  return out;
+  // One factor for all four axes keeps the motion's direction (and a turn about the target
+  // a turn about the target).
+  const double scale = std::max(
+      {1.0, std::abs(nu[0]) / params_.max_surge_m_s, std::abs(nu[1]) / params_.max_sway_m_s,
+       std::abs(nu[2]) / params_.max_heave_m_s, std::abs(nu[3]) / params_.max_yaw_rate_rad_s});
+  return nu / scale;
 }
 
 ControllerOutput HierarchicalController::Step(const DesiredEePose& target, const ArmJoints& q,

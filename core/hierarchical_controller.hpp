@@ -10,9 +10,12 @@
 //                 station at the pose latched when this level took over.
 //   kVehicleReach the IK fails (out of reach or a joint limit) - an "IK fallback": the arm goes
 //                 to the configuration that realises the desired orientation as well as it can
-//                 (roll, and with align_approach also elevation + elbow for the approach pitch)
+//                 (roll; with align_approach also slew and elevation + elbow for the approach)
 //                 nearest the target, else to the closest feasible configuration; the vehicle
-//                 moves so that the target comes where that configuration puts E.
+//                 moves so that the target comes where such a configuration, goal_margin_rad
+//                 inside the limits, puts E. With align_approach the level lasts until the IK
+//                 also gives about that approach (within align_enter_deg), so the arm does not
+//                 swing to another configuration and back.
 //   kVehicleAlign (align_approach only) the IK reaches the position but the approach axis it
 //                 gives is off by more than align_enter_deg: the arm tracks the position by IK
 //                 while the vehicle moves (surge/heave, yaw) until the approach is within
@@ -26,13 +29,13 @@
 // z_E, when align_approach is set, through the vehicle: the arm configuration that realises
 // the approach (slew to its heading, elevation + elbow to its pitch; ArmIk::
 // ApproachConfiguration) is where the vehicle brings the target (surge, sway, heave), and the
-// vehicle yaws until that slew is approach_slew_rad (0: the vehicle faces along the approach,
-// e.g. squarely the panel). Without align_approach the approach follows from the position, as
-// with the paper's position-only IK.
+// vehicle turns about the target until that slew is approach_slew_rad (0: the vehicle faces
+// along the approach, e.g. squarely the panel). Without align_approach the approach follows from
+// the position, as with the paper's position-only IK.
 //
 // Vehicle body velocity nu_B = (u, v, w, r): surge, sway, heave in m/s along B's axes, yaw rate
-// about z_B in rad/s; the translation is scaled down as a whole (direction kept) to the
-// limits, the yaw rate clipped. Allocation-free per tick.
+// about z_B in rad/s; scaled down as a whole (direction kept) to the limits. Allocation-free
+// per tick.
 #include <cstdint>
 
 #include "core/arm_ik.hpp"
@@ -52,6 +55,9 @@ using BodyVelocity = Eigen::Vector4d;  // (u, v, w [m/s], r [rad/s]) in B
 struct DesiredEePose {
   Pose3 X_BE = Pose3::Identity();  // desired pose of E in B (position and orientation)
   bool align_approach = true;      // use the vehicle to align z_E with X_BE's z axis
+  // The requester has just turned the approach on purpose (a pilot's yaw/pitch): align even
+  // below align_enter_deg - that deadband is for the drift of the approach with the position.
+  bool align_now = false;
 };
 
 struct ControllerOutput {
@@ -90,6 +96,10 @@ class HierarchicalController {
 
  private:
   struct Plan;
+  // Where the arm can put E for this target: the approach configuration (align_approach) or
+  // the closest feasible one, within the limits shrunk by margin_rad.
+  ArmJoints FallbackConfiguration(const DesiredEePose& target, const Plan& plan,
+                                  double margin_rad) const;
   void PlanArm(const DesiredEePose& target, const ArmJoints& q, Plan* plan) const;
   void PlanVehicle(const DesiredEePose& target, const Plan& plan, ControllerOutput* out) const;
   BodyVelocity HoldVelocity(const Pose3& X_WB) const;

@@ -6,8 +6,11 @@
 namespace valvesim {
 namespace {
 
-double MoveToward(double value, double target, double max_step) {
-  return value + std::clamp(target - value, -max_step, max_step);
+// One explicit step of a rate-limited proportional servo; never passes the target.
+double ServoStep(double value, double target, double gain, double max_rate, double h) {
+  const double error = target - value;
+  const double step = std::clamp(gain * error, -max_rate, max_rate) * h;
+  return std::abs(step) >= std::abs(error) ? target : value + step;
 }
 
 }  // namespace
@@ -29,7 +32,7 @@ void KinematicPlant::Step(double dt_s, const ArmJoints& q_target,
   for (int k = 0; k < substeps; ++k) {
     for (int i = 0; i < 4; ++i) {
       const JointParams& j = *joints[i];
-      q_[i] = MoveToward(q_[i], q_target[i], j.max_speed_rad_s * h);
+      q_[i] = ServoStep(q_[i], q_target[i], params_.joint_gain_1_s, j.max_speed_rad_s, h);
       if (!j.continuous) q_[i] = std::clamp(q_[i], j.min_rad, j.max_rad);
     }
     nu_B_ += a * (nu_command_B - nu_B_);

@@ -1,8 +1,8 @@
 #pragma once
 // A kinematic stand-in for the vehicle and arm, for tests and quick studies of the controller
 // and the pilot without the physics - NOT a model of the dynamics (sim/ has those).
-//   arm:     each joint moves toward its position target at up to its max_speed_rad_s and
-//            stops at its limits (the roll joint is continuous);
+//   arm:     each joint servo turns at joint_gain_1_s times its angle error, at most its
+//            max_speed_rad_s, and stops at its limits (the roll joint is continuous);
 //   vehicle: level (roll = pitch = 0), 4 DoF; its body velocity (u, v, w, r) follows the
 //            commanded one with a first-order lag, plus pushes that add body velocity at once.
 // State changes only in Step(); Step(dt) with dt > 0 integrates exactly that long (explicit
@@ -15,6 +15,7 @@
 namespace valvesim {
 
 struct KinematicPlantParams {
+  double joint_gain_1_s = 10.0;          // joint rate per rad of position error
   double vehicle_time_constant_s = 0.4;  // lag of the body velocity behind the command
   double max_substep_s = 0.005;
 };

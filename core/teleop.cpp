@@ -5,6 +5,7 @@ namespace valvesim {
 void Teleop::Reset(const Pose3& X_WE_now) {
   X_WE_target_ = X_WE_now;
   approach_locked_ = false;
+  turned_ = false;
 }
 
 void Teleop::ApplyJoystick(const JoystickIncrement& increment, const Pose3& X_WB) {
@@ -20,6 +21,7 @@ void Teleop::ApplyJoystick(const JoystickIncrement& increment, const Pose3& X_WB
                          .toRotationMatrix();
     R_WE = R_WB * R_B * R_WB.transpose() * R_WE;
     approach_locked_ = true;
+    turned_ = true;
   }
   // Re-orthonormalise: many small products drift.
   X_WE_target_.linear() = Eigen::Quaterniond(R_WE).normalized().toRotationMatrix();
@@ -35,6 +37,8 @@ DesiredEePose Teleop::Request(const Pose3& X_WB, const Pose3& X_WE_now) {
   DesiredEePose request;
   request.X_BE = X_WB.inverse() * X_WE_target_;
   request.align_approach = approach_locked_;
+  request.align_now = turned_;
+  turned_ = false;
   return request;
 }
 

@@ -13,7 +13,7 @@
 //               paper lists x, y, z, yaw, pitch - with a 4-DoF arm the jaws need the roll too)
 // The approach axis of the target is free (it follows the arm: DesiredEePose::align_approach
 // false) until the pilot first turns it with dyaw or dpitch; from then on it is held and the
-// vehicle aligns the arm's approach with it.
+// vehicle aligns the arm's approach with it (at once after each turn: align_now).
 #include "core/frames.hpp"
 #include "core/hierarchical_controller.hpp"
 
@@ -51,6 +51,7 @@ class Teleop {
  private:
   Pose3 X_WE_target_ = Pose3::Identity();
   bool approach_locked_ = false;
+  bool turned_ = false;  // dyaw/dpitch since the last Request
 };
 
 }  // namespace valvesim

@@ -130,6 +130,7 @@ TEST(HierarchicalController, TargetBeyondReachIsReachedByMovingTheVehicle) {
       // needed, and once E is within 1 cm of the target it stays there.
       const Vec3 dir_W = rig.X_WB0.linear() * dir_B;
       double along_prev = 0.0;
+      double best_err = 1e9;
       bool arrived = false;
       for (std::size_t k = 0; k < rig.log.size(); ++k) {
         const double along = (rig.vehicle[k].translation() - rig.X_WB0.translation()).dot(dir_W);
@@ -137,6 +138,8 @@ TEST(HierarchicalController, TargetBeyondReachIsReachedByMovingTheVehicle) {
         EXPECT_LT(along, rig.log[0].position_error_m + 0.05) << "tick " << k;
         along_prev = along;
         const double err = (rig.ee_W[k] - X_WE_target.translation()).norm();
+        EXPECT_LT(err, best_err + 0.005) << "tick " << k;  // E never backs off (servo lag)
+        best_err = std::min(best_err, err);
         if (arrived) {
           EXPECT_LT(err, 0.01) << "tick " << k;
         }
