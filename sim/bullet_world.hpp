@@ -24,22 +24,25 @@ enum BodyPart : int {
   kPanelPart = 10,
 };
 
-/// A multibody link collider that can ignore one other collider (the valve held in the jaws).
-/// Bullet's own ignore list is bypassed by btMultiBodyLinkCollider, hence this override.
+/// A multibody link collider tagged with its part. The wrist (palm and jaws) does not collide
+/// with the valve handles: the jaws close kinematically, with unbounded force, and would drag a
+/// misaligned cross-bar into line; the grasp test (sim/grasp.hpp) decides instead whether the
+/// bar is held. Everything else collides (self-collision within a multibody is off).
 class PartCollider final : public btMultiBodyLinkCollider {
  public:
   PartCollider(btMultiBody* body, int link, int part) : btMultiBodyLinkCollider(body, link) {
     setUserIndex(part);
     setActivationState(DISABLE_DEACTIVATION);
   }
-  void set_ignored(const btCollisionObject* other) { ignored_ = other; }
   bool checkCollideWithOverride(const btCollisionObject* co) const override {
-    if (co == ignored_) return false;
+    if (IsWristAndValve(getUserIndex(), co->getUserIndex())) return false;
     return btMultiBodyLinkCollider::checkCollideWithOverride(co);
   }
 
  private:
-  const btCollisionObject* ignored_ = nullptr;
+  static bool IsWristAndValve(int a, int b) {
+    return (a == kArmWristPart && b > kPanelPart) || (b == kArmWristPart && a > kPanelPart);
+  }
 };
 
 /// The dynamics world and its collaborators, in construction order.

@@ -123,17 +123,6 @@ void Gripper::Attach(double t_s, std::vector<Event>* events) {
       btMatrix3x3::getIdentity(), ToBt(R_VL3));
   grasp_->setMaxAppliedImpulse(params_.hold_force_N * dt_s_);
   bw_->world.addMultiBodyConstraint(grasp_.get());
-  // The jaws rest on the bar: stop computing contacts between them and that valve.
-  PartCollider* wrist = vehicle_->wrist_collider();
-  PartCollider* valve = panel_->valve_collider(k);
-  wrist->set_ignored(valve);
-  for (int i = 0; i < bw_->dispatcher.getNumManifolds(); ++i) {
-    btPersistentManifold* m = bw_->dispatcher.getManifoldByIndexInternal(i);
-    if ((m->getBody0() == wrist && m->getBody1() == valve) ||
-        (m->getBody0() == valve && m->getBody1() == wrist)) {
-      m->clearManifold();
-    }
-  }
   status_.phase = GripperPhase::kGrasped;
   status_.grasped_valve = k;
   Event e{t_s, "grasp", {}};
@@ -146,7 +135,6 @@ void Gripper::Detach(double t_s, std::vector<Event>* events) {
   const int k = status_.grasped_valve;
   bw_->world.removeMultiBodyConstraint(grasp_.get());
   grasp_.reset();
-  vehicle_->wrist_collider()->set_ignored(nullptr);
   status_.grasped_valve = -1;
   events->push_back({t_s, "release",
                      {{"valve", static_cast<std::int64_t>(k)},

@@ -5,9 +5,9 @@
 // kinematically at (open - closed) / close_time_s. Closing: when the gap reaches the cross-bar
 // diameter the grasp test runs (sim/grasp.hpp) on the true poses; if it passes, a fixed
 // constraint locks the valve's link to the wrist in their relative pose at that instant (no
-// snapping), the jaws stop on the bar and the jaws stop colliding with that valve; otherwise
-// the jaws close on nothing (or on whatever they hit) and a "grasp_failed" event says which
-// tolerance failed by how much. Opening releases the valve at once. The grasp transmits up to
+// snapping) and the jaws stop on the bar; otherwise the jaws close on nothing and a
+// "grasp_failed" event says which tolerance failed by how much. The jaws never collide with
+// valve handles (sim/bullet_world.hpp says why); they do collide with the panel. Opening releases the valve at once. The grasp transmits up to
 // hold_force_N (and as many N m); beyond, it slips.
 #include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
 

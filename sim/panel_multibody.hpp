@@ -33,7 +33,6 @@ class PanelMultibody {
 
   btMultiBody* body() { return mb_.get(); }
   int num_valves() const { return static_cast<int>(valves_.size()); }
-  PartCollider* valve_collider(int k) { return valve_colliders_[static_cast<std::size_t>(k)].get(); }
 
   double angle_rad(int k) const { return mb_->getJointPos(k); }
   double rate_rad_s(int k) const { return mb_->getJointVel(k); }

@@ -33,7 +33,6 @@ class VehicleMultibody {
 
   btMultiBody* body() { return mb_.get(); }
   const btMultiBody* body() const { return mb_.get(); }
-  PartCollider* wrist_collider() { return colliders_[kArmWristPart].get(); }
 
   /// Moves the jaws to the given gap (m): the wrist collider's jaw children.
   void SetJawGap(double gap_m);
