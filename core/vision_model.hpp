@@ -21,7 +21,7 @@ struct VisionParams {
   // --- Matching and homography. ---
   double ratio = 0.8;                  // Lowe ratio test on Hamming distances
   int max_hamming = 80;                // reject matches with a larger distance (of 256 bits)
-  double guided_radius_m = 0.06;       // tracking: search radius on the face around the prior
+  double guided_radius_m = 0.10;       // tracking: search radius on the face around the prior
   double roi_margin = 0.25;            // tracking: ROI = predicted panel box grown by this fraction
   int min_inliers = 25;
   double ransac_threshold_px = 3.0;

@@ -35,8 +35,8 @@ struct Best2 {
 
 bool Accept(const Best2& b, double ratio, int max_distance) {
   if (b.index < 0 || b.best > max_distance) return false;
-  // No second candidate: the ratio test cannot reject it (guided search, sparse area).
-  if (b.second == std::numeric_limits<int>::max()) return true;
+  // No second candidate (guided search, sparse area): only a clearly close match passes.
+  if (b.second == std::numeric_limits<int>::max()) return b.best <= max_distance / 2;
   return b.best < ratio * b.second;
 }
 

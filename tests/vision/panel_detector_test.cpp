@@ -87,5 +87,159 @@ TEST_F(PanelDetectorTest, AccurateOverRandomPosesInTheWorkingRange) {
   EXPECT_LE(Median(st.valve_deg), 2.0);
 }
 
+TEST_F(PanelDetectorTest, TrackingWithAPriorIsAsAccurate) {
+  const Scenario& s = *scenario_;
+  Rng rng(7, "panel_detector_tracking");
+  Stats st;
+  int tracked = 0;
+  for (int i = 0; i < 30; ++i) {
+    const Pose3 X_WC = RandomCameraPose(s, rng, 0.8, 2.5, 35.0);
+    const std::vector<double> angles = RandomAngles(rng, s.panel.valves.size());
+    const Pose3 X_CP = X_WC.inverse() * s.panel.X_WP();
+    // A prior off by what one camera period of motion gives: 2 cm and 1.5 deg.
+    const Pose3 prior = MakePose(Eigen::AngleAxisd(DegToRad(1.5), Vec3(0.3, 1, 0.2).normalized())
+                                         .toRotationMatrix(),
+                                 Vec3(0.02, -0.01, 0.01)) * X_CP;
+    const auto d = pipeline_->Process(SceneForCamera(s, X_WC, angles), prior);
+    tracked += pipeline_->diagnostics().tracked ? 1 : 0;
+    Accumulate(s, d, X_CP, angles, &st);
+  }
+  Print("accuracy, tracking", st);
+  std::printf("[ tracking ] %d/30 frames solved by the guided search\n", tracked);
+  EXPECT_GE(st.detected, 29);
+  EXPECT_GE(tracked, 25);
+  EXPECT_LE(Median(st.pos_m), 0.01);
+  EXPECT_LE(Max(st.pos_m), 0.04);
+  EXPECT_LE(Median(st.rot_deg), 1.0);
+}
+
+TEST_F(PanelDetectorTest, NoDetectionWithoutThePanel) {
+  const Scenario& s = *scenario_;
+  Rng rng(11, "panel_detector_empty");
+  int false_detections = 0;
+  for (int i = 0; i < 24; ++i) {
+    // Turned away from the panel (yaw 70..290 deg), or pitched down at the seabed.
+    const double yaw = DegToRad(rng.Uniform(70.0, 290.0));
+    const double pitch = (i % 3 == 0) ? DegToRad(rng.Uniform(-60.0, -30.0)) : 0.0;
+    SceneState scene;
+    scene.X_WB = MakePose(RotationFromRpy(0.0, pitch, yaw),
+                          s.panel.position_W_m + Vec3(rng.Uniform(-2.0, -0.8), rng.Uniform(-1, 1),
+                                                      rng.Uniform(-1.0, 1.0)));
+    scene.q_arm = (i % 2) ? ArmJoints(0.0, 1.25, -0.3, 0.0) : ArmOutOfView();
+    const Pose3 X_CP = (scene.X_WB * s.camera.X_BC()).inverse() * s.panel.X_WP();
+    if (PanelInView(s, X_CP, -200.0)) continue;  // not even partly in view
+    // With and without a (wrong) prior: tracking must not invent the panel either.
+    const std::optional<Pose3> prior =
+        (i % 4 == 1) ? std::optional<Pose3>(MakePose(Mat3::Identity(), Vec3(0, 0, 1.5)))
+                     : std::nullopt;
+    if (pipeline_->Process(scene, prior)) ++false_detections;
+  }
+  // Plain texture frames: random noise and the template's own bosses cut out.
+  EXPECT_EQ(false_detections, 0);
+}
+
+TEST_F(PanelDetectorTest, HeavyOcclusionGivesACorrectPoseOrNothing) {
+  const Scenario& s = *scenario_;
+  const cv::Mat tpl = cv::imread(s.panel.template_image);
+  VisionPipeline vision(s.camera, s.panel, s.vision, tpl);
+  Rng rng(5, "panel_detector_occlusion");
+  int detected = 0, wrong = 0, frames = 0;
+  for (int i = 0; i < 20; ++i) {
+    const Pose3 X_WC = RandomCameraPose(s, rng, 0.8, 2.0, 30.0);
+    const Pose3 X_CP = X_WC.inverse() * s.panel.X_WP();
+    cv::Mat frame = pipeline_->Process(SceneForCamera(s, X_WC, {}), std::nullopt)
+                        ? pipeline_->frame().clone()
+                        : pipeline_->frame().clone();
+    // Cover 70-90 % of the panel's image with a dark slab (a passing body, the arm).
+    const std::vector<cv::Point2d> c = vision.detector().ProjectFaceCorners(X_CP);
+    std::vector<cv::Point2f> cf(c.begin(), c.end());
+    const cv::Rect box = cv::boundingRect(cf);
+    const double f = rng.Uniform(0.7, 0.9);
+    cv::Rect cover = box;
+    if (i % 2) {
+      cover.width = static_cast<int>(box.width * f);
+    } else {
+      cover.height = static_cast<int>(box.height * f);
+      cover.y += box.height - cover.height;
+    }
+    cv::rectangle(frame, cover, cv::Scalar(30, 35, 40), cv::FILLED);
+    ++frames;
+    const auto d = vision.Analyze(frame, std::nullopt);
+    if (!d) continue;
+    ++detected;
+    if (PositionError(d->X_CP, X_CP) > 0.04 || OrientationErrorDeg(d->X_CP, X_CP) > 3.0) ++wrong;
+  }
+  std::printf("[ occlusion 70-90 %% ] detected %d/%d, wrong poses %d\n", detected, frames, wrong);
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST_F(PanelDetectorTest, RobustToNoiseBlurAndTheArmInFront) {
+  Scenario s = *scenario_;
+  s.camera.image_noise_std = 6.0;
+  s.camera.blur_sigma_px = 0.8;
+  CameraPipeline noisy(s);
+  Rng rng(9, "panel_detector_noise");
+  Stats st;
+  for (int i = 0; i < 30; ++i) {
+    const Pose3 X_WC = RandomCameraPose(s, rng, 0.8, 2.0, 30.0);
+    const std::vector<double> angles = RandomAngles(rng, s.panel.valves.size());
+    SceneState scene = SceneForCamera(s, X_WC, angles);
+    // The arm partly in front: raised, swung by a random slew.
+    scene.q_arm = ArmJoints(rng.Uniform(-0.4, 0.6), rng.Uniform(0.9, 1.4), -0.3, 0.0);
+    const Pose3 X_CP = X_WC.inverse() * s.panel.X_WP();
+    Accumulate(s, noisy.Process(scene, std::nullopt), X_CP, angles, &st);
+  }
+  Print("noise 6 + blur 0.8 px + arm in front", st);
+  EXPECT_GE(st.detected, 24);
+  EXPECT_LE(Median(st.pos_m), 0.02);
+  EXPECT_LE(Max(st.pos_m), 0.06);
+}
+
+TEST_F(PanelDetectorTest, SameFrameSameDetection) {
+  Scenario s = *scenario_;
+  s.camera.image_noise_std = 4.0;
+  Rng rng(13, "panel_detector_determinism");
+  const Pose3 X_WC = RandomCameraPose(s, rng, 0.8, 2.5, 35.0);
+  const SceneState scene = SceneForCamera(s, X_WC, {0.2, 0.9, 1.7, 2.9});
+  CameraPipeline a(s), b(s);
+  const auto da = a.Process(scene, std::nullopt);
+  const auto db = b.Process(scene, std::nullopt);
+  ASSERT_TRUE(da && db);
+  EXPECT_EQ(cv::norm(a.frame(), b.frame(), cv::NORM_INF), 0.0);
+  EXPECT_TRUE(da->X_CP.matrix() == db->X_CP.matrix());
+  EXPECT_TRUE(da->cov_CP == db->cov_CP);
+  EXPECT_EQ(da->inliers, db->inliers);
+  EXPECT_EQ(da->valve_angle_rad, db->valve_angle_rad);
+  // The next frame gets fresh noise, identically in both.
+  a.Process(scene, std::nullopt);
+  b.Process(scene, std::nullopt);
+  EXPECT_EQ(cv::norm(a.frame(), b.frame(), cv::NORM_INF), 0.0);
+}
+
+TEST_F(PanelDetectorTest, CovarianceIsConsistentWithTheErrors) {
+  // Normalised estimation error squared over the random poses: with a consistent covariance
+  // its mean is about 6 (the dimension); far above means overconfident.
+  const Scenario& s = *scenario_;
+  Rng rng(42, "panel_detector_test");
+  std::vector<double> nees;
+  for (int i = 0; i < 30; ++i) {
+    const Pose3 X_WC = RandomCameraPose(s, rng, 0.8, 2.5, 35.0);
+    RandomAngles(rng, s.panel.valves.size());
+    const Pose3 X_CP = X_WC.inverse() * s.panel.X_WP();
+    const auto d = pipeline_->Process(SceneForCamera(s, X_WC, {}), std::nullopt);
+    if (!d) continue;
+    Vec6 e;
+    e.head<3>() = X_CP.translation() - d->X_CP.translation();
+    const Eigen::AngleAxisd aa(X_CP.linear() * d->X_CP.linear().transpose());
+    e.tail<3>() = aa.angle() * aa.axis();
+    nees.push_back(e.dot(d->cov_CP.ldlt().solve(e)));
+  }
+  double mean = 0.0;
+  for (double v : nees) mean += v / nees.size();
+  std::printf("[ covariance ] NEES mean %.2f median %.2f over %zu frames (6 = consistent)\n", mean,
+              Median(nees), nees.size());
+  EXPECT_LT(Median(nees), 30.0);
+}
+
 }  // namespace
 }  // namespace valvesim
