@@ -9,6 +9,7 @@
 
 #include "core/arm_model.hpp"
 #include "core/camera_model.hpp"
+#include "core/controller_model.hpp"
 #include "core/demonstration.hpp"
 #include "core/dmp_model.hpp"
 #include "core/navigation_model.hpp"
@@ -87,6 +88,8 @@ struct Scenario {
   VisionParams vision;
   DemonstrationSetParams demonstrations;
   DmpParams dmp;
+  ControllerParams controller;
+  PilotParams pilot;
   OutputParams output;
 
   template <class A>
@@ -108,6 +111,9 @@ struct Scenario {
     a->Visit("demonstrations", &demonstrations,
              {.doc = "demonstration files, or how many the pilot records"});
     a->Visit("dmp", &dmp, {.doc = "dynamic movement primitive: learning and reproduction"});
+    a->Visit("controller", &controller,
+             {.doc = "hierarchical end-effector controller: arm and vehicle levels"});
+    a->Visit("pilot", &pilot, {.doc = "simulated teleoperator recording demonstrations"});
     a->Visit("output", &output, {.doc = "optional outputs"});
   }
 };
