@@ -135,6 +135,7 @@ const char* UpdateResultName(UpdateResult result) {
     case UpdateResult::kRejected: return "rejected";
     case UpdateResult::kInitialized: return "initialized";
     case UpdateResult::kSkipped: return "skipped";
+    case UpdateResult::kReacquired: return "reacquired";
   }
   return "?";
 }
@@ -165,6 +166,7 @@ void EkfSlam::Initialize(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W, con
   P_ = cov;
   landmark_offset_.fill(-1);
   last_d2_ = 0.0;
+  dvl_rejections_ = depth_rejections_ = detection_rejections_ = RejectionRun{};
   initialized_ = true;
 }
 
@@ -240,7 +242,31 @@ UpdateResult EkfSlam::UpdateDvl(const Vec3& v_WB_B, const Mat3& R_WB) {
   // The IMU rotation error dphi enters as R_WB^T [v_W]x dphi.
   const Mat3 Sv = R_WB.transpose() * Skew(v_W);
   const Mat3 R = dvl_var_ * Mat3::Identity() + imu_var_ * Sv * Sv.transpose();
-  return Update<3>(y, H, R, gate_dvl_);
+  const UpdateResult result = Update<3>(y, H, R, gate_dvl_);
+  if (result != UpdateResult::kRejected) {
+    dvl_rejections_.count = 0;
+    return result;
+  }
+  if (!ShouldReacquire(&dvl_rejections_, nav_.dvl_reacquire_after_rejections)) return result;
+  const double tau = t_s_ - dvl_rejections_.first_t_s;
+  // As if the velocity had jumped by the innovation (in W) when the rejections began:
+  // P += J J^T with J = (tau u, u).
+  const Vec3 u = R_WB * y;
+  const Mat3 uu = u * u.transpose();
+  P_.block<3, 3>(0, 0) += tau * tau * uu;
+  P_.block<3, 3>(0, 3) += tau * uu;
+  P_.block<3, 3>(3, 0) += tau * uu;
+  P_.block<3, 3>(3, 3) += uu;
+  return Update<3>(y, H, R, gate_dvl_) == UpdateResult::kAccepted ? UpdateResult::kReacquired
+                                                                  : UpdateResult::kRejected;
+}
+
+bool EkfSlam::ShouldReacquire(RejectionRun* run, int reacquire_after) {
+  if (run->count == 0) run->first_t_s = t_s_;
+  ++run->count;
+  if (reacquire_after <= 0 || run->count <= reacquire_after) return false;
+  run->count = 0;
+  return true;
 }
 
 UpdateResult EkfSlam::UpdateDepth(double z_W_m) {
@@ -249,7 +275,16 @@ UpdateResult EkfSlam::UpdateDepth(double z_W_m) {
   Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxStateDim> H(1, state_dim());
   H.setZero();
   H(0, 2) = 1.0;
-  return Update<1>(y, H, Eigen::Matrix<double, 1, 1>(depth_var_), gate_depth_);
+  const Eigen::Matrix<double, 1, 1> R(depth_var_);
+  const UpdateResult result = Update<1>(y, H, R, gate_depth_);
+  if (result != UpdateResult::kRejected) {
+    depth_rejections_.count = 0;
+    return result;
+  }
+  if (!ShouldReacquire(&depth_rejections_, nav_.depth_reacquire_after_rejections)) return result;
+  P_(2, 2) += y(0) * y(0);
+  return Update<1>(y, H, R, gate_depth_) == UpdateResult::kAccepted ? UpdateResult::kReacquired
+                                                                    : UpdateResult::kRejected;
 }
 
 UpdateResult EkfSlam::UpdatePanel(const PanelDetection& detection, const Mat3& R_WB,
@@ -269,7 +304,19 @@ UpdateResult EkfSlam::UpdatePanel(const PanelDetection& detection, const Mat3& R
   H.block<3, 3>(0, 0) = -R_WB.transpose();
   H.block<3, 3>(0, offset) = R_WB.transpose();
   H(3, offset + 3) = 1.0;
-  const UpdateResult result = Update<4>(y, H, m.R, gate_detection_);
+  UpdateResult result = Update<4>(y, H, m.R, gate_detection_);
+  if (result != UpdateResult::kRejected) {
+    detection_rejections_.count = 0;
+  } else if (ShouldReacquire(&detection_rejections_, nav_.detection_reacquire_after_rejections)) {
+    // The panel is static: a persistent disagreement means the vehicle moved unseen (its
+    // position takes the discrepancy) or the landmark heading is off (it takes the rest).
+    const Vec3 u = R_WB * y.head<3>();
+    P_.block<3, 3>(0, 0) += u * u.transpose();
+    P_(offset + 3, offset + 3) += y(3) * y(3);
+    result = Update<4>(y, H, m.R, gate_detection_) == UpdateResult::kAccepted
+                 ? UpdateResult::kReacquired
+                 : UpdateResult::kRejected;
+  }
   x_(offset + 3) = WrapAngle(x_(offset + 3));
   return result;
 }
@@ -454,7 +501,8 @@ CameraTickResult Navigator::OnCamera(double t_s, const PanelDetection* detection
   CameraTickResult result;
   if (detection && imu_) result.update = ekf_.UpdatePanel(*detection, imu_->R_WB, 0);
   const bool accepted = result.update == UpdateResult::kAccepted ||
-                        result.update == UpdateResult::kInitialized;
+                        result.update == UpdateResult::kInitialized ||
+                        result.update == UpdateResult::kReacquired;
   if (accepted) valve_angles_.Update(*detection);
   result.transition = tracker_.OnCameraTick(accepted);
   return result;

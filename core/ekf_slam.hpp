@@ -13,7 +13,9 @@
 //   panel   p_BP_B = R_WB^T (p_WP_W - p_WB_W), heading (4), from X_BC * X_CP of a detection.
 // Every model is linear in the state for a given IMU orientation; the Jacobians are exact.
 // Updates use the Joseph form and re-symmetrise; innovations are gated with a chi-square
-// threshold on the squared Mahalanobis distance. No heap allocation after construction: the
+// threshold on the squared Mahalanobis distance, and a sensor gated out several times in a row
+// is re-acquired (NavigationParams::*_reacquire_after_rejections) so that a push the
+// constant-velocity model did not foresee cannot lock the filter out for good. No heap allocation after construction: the
 // state and covariance have a fixed maximum size (kMaxStateDim).
 #include <array>
 #include <optional>
@@ -83,6 +85,7 @@ enum class UpdateResult {
   kRejected,     // gated out as an outlier (or a non-PD innovation covariance); state unchanged
   kInitialized,  // a panel detection added its landmark to the state
   kSkipped,      // nothing to do (no measurement, or no IMU orientation yet)
+  kReacquired,   // applied after repeated rejections, with an inflated covariance (see params)
 };
 const char* UpdateResultName(UpdateResult result);
 
@@ -148,6 +151,13 @@ class EkfSlam {
                       const Eigen::Matrix<double, M, Eigen::Dynamic, Eigen::RowMajor, M,
                                           kMaxStateDim>& H,
                       const Eigen::Matrix<double, M, M>& R, double gate);
+  // Consecutive rejections of one sensor, and when the first of them happened.
+  struct RejectionRun {
+    int count = 0;
+    double first_t_s = 0.0;
+  };
+  // After a rejection: true when this one must be re-acquired (the run is then reset).
+  bool ShouldReacquire(RejectionRun* run, int reacquire_after);
   UpdateResult AddLandmark(const PanelMeasurement& m, const Mat3& R_WB, int landmark_id);
   void CheckInitialized(const char* what) const;
 
@@ -165,6 +175,9 @@ class EkfSlam {
   StateVector x_;
   StateMatrix P_;
   std::array<int, kMaxLandmarks> landmark_offset_{};
+  RejectionRun dvl_rejections_;
+  RejectionRun depth_rejections_;
+  RejectionRun detection_rejections_;
 };
 
 // ---- The valves: the panel landmark composed with the known offsets ---------------------------

@@ -18,6 +18,13 @@ struct NavigationParams {
   double detection_gate_probability = 0.999;  // 4 dof: panel position in B + heading
   double dvl_gate_probability = 0.9999;       // 3 dof
   double depth_gate_probability = 0.9999;     // 1 dof
+  // Re-acquisition after a disturbance the constant-velocity model cannot follow (a push): when
+  // a sensor's innovations have been gated out this many times in a row, the next one is
+  // applied after inflating the covariance of the states it observes by the innovation itself
+  // (for the DVL, as a velocity jump at the first rejection). 0: never (a pure gate).
+  int dvl_reacquire_after_rejections = 1;
+  int depth_reacquire_after_rejections = 3;
+  int detection_reacquire_after_rejections = 10;
   // Factor on the detections' own covariance (vision's PnP covariance may be optimistic).
   double detection_cov_scale = 1.0;
   // Whether the filter adds the IMU orientation noise to the DVL and detection covariances.
@@ -48,6 +55,14 @@ struct NavigationParams {
     a->Visit("depth_gate_probability", &depth_gate_probability,
              {.doc = "chi-square gate on depth samples (1 dof), probability", .min = 0.0,
               .max = 1.0, .exclusive_min = true, .exclusive_max = true});
+    a->Visit("dvl_reacquire_after_rejections", &dvl_reacquire_after_rejections,
+             {.doc = "consecutive DVL rejections before the next is forced in with an inflated "
+                     "covariance (0: never)",
+              .min = 0});
+    a->Visit("depth_reacquire_after_rejections", &depth_reacquire_after_rejections,
+             {.doc = "the same for depth (0: never)", .min = 0});
+    a->Visit("detection_reacquire_after_rejections", &detection_reacquire_after_rejections,
+             {.doc = "the same for panel detections (0: never)", .min = 0});
     a->Visit("detection_cov_scale", &detection_cov_scale,
              {.doc = "factor on each detection's covariance", .min = 0.0, .exclusive_min = true});
     a->Visit("model_imu_orientation_noise", &model_imu_orientation_noise,

@@ -367,6 +367,42 @@ TEST(EkfSlam, GatesRejectOutliersAndLeaveTheStateUnchanged) {
   EXPECT_LT(ekf.last_mahalanobis_sq(), ekf.detection_gate());
 }
 
+// A push the model did not foresee: the DVL reports a velocity 0.5 m/s off, again and again.
+// A pure gate would reject it forever; re-acquisition takes it after the configured count.
+TEST(EkfSlam, PersistentDisagreementIsReacquiredAfterTheConfiguredRejections) {
+  Fixture f;
+  f.nav.dvl_reacquire_after_rejections = 2;
+  EkfSlam ekf = f.Started();
+  const Vec3 v_true = f.v_WB + Vec3(0.5, 0.0, 0.0);
+  const Vec3 z = f.R_WB.transpose() * v_true;
+  double t = ekf.time_s();
+  for (int i = 0; i < 2; ++i) {
+    ekf.Predict(t += 0.2);
+    EXPECT_EQ(ekf.UpdateDvl(z, f.R_WB), UpdateResult::kRejected) << i;
+  }
+  ekf.Predict(t += 0.2);
+  const Vec3 p_before = ekf.p_WB_W();
+  EXPECT_EQ(ekf.UpdateDvl(z, f.R_WB), UpdateResult::kReacquired);
+  EXPECT_LE((ekf.v_WB_W() - v_true).norm(), 0.05);
+  // Modelled as a velocity jump at the first rejection 0.4 s ago, the position moves too.
+  EXPECT_NEAR(ekf.p_WB_W().x() - p_before.x(), 0.4 * 0.5, 0.05);
+  const MatX P = ekf.covariance();
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatX>(P).eigenvalues().minCoeff(), 0.0);
+  ekf.Predict(t += 0.2);
+  EXPECT_EQ(ekf.UpdateDvl(z, f.R_WB), UpdateResult::kAccepted);
+
+  // Depth and detections, likewise; 0 disables it.
+  f.nav.depth_reacquire_after_rejections = 1;
+  f.nav.detection_reacquire_after_rejections = 0;
+  EkfSlam other = f.Started();
+  EXPECT_EQ(other.UpdateDepth(f.p_WB.z() + 0.5), UpdateResult::kRejected);
+  EXPECT_EQ(other.UpdateDepth(f.p_WB.z() + 0.5), UpdateResult::kReacquired);
+  EXPECT_NEAR(other.p_WB_W().z(), f.p_WB.z() + 0.5, 0.05);
+  PanelDetection wrong = f.TrueDetection();
+  wrong.X_CP.translation() += Vec3(0.3, 0.0, 0.0);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(other.UpdatePanel(wrong, f.R_WB), UpdateResult::kRejected);
+}
+
 TEST(Valves, ComposeMatchesPanelGeometryAndFiniteDifferenceCovariance) {
   PanelParams panel;
   LandmarkEstimate L;
