@@ -17,9 +17,9 @@
 //                 also gives about that approach (within align_enter_deg), so the arm does not
 //                 swing to another configuration and back.
 //   kVehicleAlign (align_approach only) the IK reaches the position but the approach axis it
-//                 gives is off by more than align_enter_deg: the arm tracks the position by IK
-//                 while the vehicle moves (surge/heave, yaw) until the approach is within
-//                 align_exit_deg.
+//                 gives is off by more than align_enter_deg (at once, with align_now): the arm
+//                 tracks the position by IK while the vehicle moves and turns (see below) until
+//                 the approach is within align_exit_deg.
 // The arm takes over again only when the IK reaches with ik_enter_margin_rad to spare, and the
 // vehicle aims the target goal_margin_rad inside the limits, so levels do not chatter.
 //

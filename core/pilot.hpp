@@ -21,7 +21,9 @@
 //
 // Inputs each control tick: the time, the observed X_VE (from navigation in the real loop)
 // and R_BV, the valve's orientation seen from the vehicle (to express corrections in the
-// joystick's vehicle axes). Output: one JoystickIncrement. No allocation per tick.
+// joystick's vehicle axes). Output: one JoystickIncrement. No allocation per tick. The pilot
+// keeps the last 256 observations: at control rates above ~100 Hz the longest delays plus its
+// 1 s look-back no longer fit and it uses the oldest it has.
 #include <array>
 #include <cstdint>
 

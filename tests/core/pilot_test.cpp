@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <new>
 #include <stdexcept>
 #include <vector>
 
@@ -12,6 +15,23 @@
 #include "core/kinematic_plant.hpp"
 #include "core/panel_model.hpp"
 #include "core/teleop.hpp"
+
+// Counts heap allocations while `g_count_allocations` is set (Step runs every control tick).
+namespace {
+std::atomic<bool> g_count_allocations{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // malloc/free pair by design
+void* operator new(std::size_t n) {
+  if (g_count_allocations) ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace valvesim {
 namespace {
@@ -162,6 +182,21 @@ TEST(Pilot, RejectsInvertedRangesWithTheFieldName) {
   EXPECT_THAT(PilotParamsProblem(p), ::testing::HasSubstr("pilot.speed_max_m_s"));
   EXPECT_THROW(Pilot(p, 1, 0), std::invalid_argument);
   EXPECT_EQ(PilotParamsProblem(PilotParams{}), "");
+}
+
+TEST(Pilot, StepDoesNotAllocate) {
+  Pilot pilot(PilotParams{}, 1, 0);
+  const Mat3 R_BV = Mat3::Identity();
+  Pose3 X_VE = MakePose(Mat3::Identity(), Vec3(0.19, 0.17, -0.03));
+  g_allocations = 0;
+  g_count_allocations = true;
+  for (int i = 0; i < 400; ++i) {
+    const JoystickIncrement inc = pilot.Step(i * kDt, X_VE, R_BV);
+    X_VE.translation() += R_BV.transpose() * inc.dp_B_m;  // an ideal arm follows the stick
+  }
+  g_count_allocations = false;
+  EXPECT_EQ(g_allocations, 0);
+  EXPECT_NE(pilot.phase(), PilotPhase::kWaiting);
 }
 
 TEST(Pilot, GivesUpAfterTheTimeout) {
