@@ -24,6 +24,7 @@ ContactMonitor::ContactMonitor(double event_impulse_Ns, int num_valves)
   step_impulse_Ns_.assign(n, 0.0);
   peak_Ns_.assign(n, 0.0);
   start_s_.assign(n, 0.0);
+  last_above_s_.assign(n, 0.0);
   active_.assign(n, 0);
 }
 
@@ -47,21 +48,24 @@ void ContactMonitor::Scan(btCollisionDispatcher* dispatcher, double t_s, std::ve
       const double j = step_impulse_Ns_[k];
       if (j > 0.0) ++stats_.pairs_in_contact;
       stats_.last_step_max_impulse_Ns = std::max(stats_.last_step_max_impulse_Ns, j);
-      if (!active_[k] && j > threshold_Ns_) {
-        active_[k] = 1;
-        peak_Ns_[k] = j;
-        start_s_[k] = t_s;
-        ++stats_.events;
-        events->push_back({t_s, "contact",
-                           {{"part", BodyPartName(a)}, {"with", BodyPartName(kPanelPart + f)},
-                            {"impulse_Ns", j}}});
-      } else if (active_[k] && j > threshold_Ns_) {
+      if (j > threshold_Ns_) {
+        last_above_s_[k] = t_s;
+        if (!active_[k]) {
+          active_[k] = 1;
+          peak_Ns_[k] = j;
+          start_s_[k] = t_s;
+          ++stats_.events;
+          events->push_back({t_s, "contact",
+                             {{"part", BodyPartName(a)}, {"with", BodyPartName(kPanelPart + f)},
+                              {"impulse_Ns", j}}});
+        }
         peak_Ns_[k] = std::max(peak_Ns_[k], j);
-      } else if (active_[k]) {
+      } else if (active_[k] && t_s - last_above_s_[k] >= kContactQuiet_s) {
         active_[k] = 0;
         events->push_back({t_s, "contact_end",
                            {{"part", BodyPartName(a)}, {"with", BodyPartName(kPanelPart + f)},
-                            {"peak_impulse_Ns", peak_Ns_[k]}, {"duration_s", t_s - start_s_[k]}}});
+                            {"peak_impulse_Ns", peak_Ns_[k]},
+                            {"duration_s", last_above_s_[k] - start_s_[k]}}});
       }
     }
   }

@@ -2,9 +2,10 @@
 // Private to sim/world*: contact bookkeeping after each Bullet step. For every pair (moving
 // part: vehicle or an arm link; fixed part: the panel or a valve) it sums the normal impulses
 // of the pair's contact points in the step. A pair whose step impulse exceeds
-// contacts.event_impulse_Ns starts a "contact" event (parts, impulse); when it falls back
-// below, "contact_end" reports the peak and the duration. The largest step impulse of the run
-// is ContactStats::max_impulse_Ns (the summary's max_contact_impulse_Ns).
+// contacts.event_impulse_Ns starts a "contact" event (parts, impulse); once it has stayed
+// below for kContactQuiet_s (so that a bouncing or chattering contact is one episode),
+// "contact_end" reports the peak and the duration. The largest step impulse of the run is
+// ContactStats::max_impulse_Ns (the summary's max_contact_impulse_Ns).
 #include <string>
 #include <vector>
 
@@ -13,6 +14,8 @@
 #include "sim/world.hpp"
 
 namespace valvesim {
+
+inline constexpr double kContactQuiet_s = 0.1;
 
 /// Name of a body part for events ("vehicle", "arm_wrist", "panel", "valve_2", ...).
 std::string BodyPartName(int part);
@@ -33,6 +36,7 @@ class ContactMonitor {
   std::vector<double> step_impulse_Ns_;
   std::vector<double> peak_Ns_;
   std::vector<double> start_s_;
+  std::vector<double> last_above_s_;
   std::vector<char> active_;
   ContactStats stats_;
 };

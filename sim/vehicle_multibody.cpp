@@ -151,7 +151,9 @@ void VehicleMultibody::BuildColliders(const Scenario& s) {
   const Vec3 hull_centres[3] = {Vec3(0, -v.hull_lateral_m, -v.hull_vertical_m),
                                 Vec3(0, v.hull_lateral_m, -v.hull_vertical_m),
                                 Vec3(0, 0, v.hull_vertical_m)};
-  for (const Vec3& c : hull_centres) hull->addChildShape(Translation(X_BtB_ * c), capsule);
+  for (const Vec3& c : hull_centres) {
+    hull->addChildShape(ToBt(Pose3(X_BtB_ * MakePose(Mat3::Identity(), c))), capsule);  // B axes
+  }
   add(kVehiclePart, -1, hull);
 
   // Arm links 0..2: a capsule along the segment to the next joint, in the CoM frame K_i.
