@@ -291,8 +291,9 @@ UpdateResult EkfSlam::UpdatePanel(const PanelDetection& detection, const Mat3& R
                                   int landmark_id) {
   CheckInitialized("EkfSlam::UpdatePanel before Initialize");
   if (landmark_id < 0 || landmark_id >= kMaxLandmarks) Fail("UpdatePanel: bad landmark id");
-  const PanelMeasurement m =
+  PanelMeasurement m =
       MakePanelMeasurement(detection, X_BC_, R_WB, imu_var_, nav_.detection_cov_scale);
+  m.R.diagonal().array() += kMinVariance;  // a noiseless detection must not make P singular
   const int offset = landmark_offset_[static_cast<std::size_t>(landmark_id)];
   if (offset < 0) return AddLandmark(m, R_WB, landmark_id);
 

@@ -142,6 +142,13 @@ std::vector<ScenarioIssue> ValidateScenario(const Scenario& s) {
   }
 
   if (!(s.camera.near_m < s.camera.far_m)) c.Add("/camera/far_m", "must be > near_m");
+  if (s.camera.mode == "model" &&
+      !(s.sensors.detection_model.max_range_m > s.camera.near_m)) {
+    c.Add("/sensors/detection_model/max_range_m",
+          "must be > camera.near_m (" + Num(s.camera.near_m) +
+              " m) or the model never sees the panel, got " +
+              Num(s.sensors.detection_model.max_range_m));
+  }
 
   for (const DmpParamIssue& issue : DmpParamIssues(s.dmp)) {
     c.Add("/dmp/" + issue.field, issue.message);

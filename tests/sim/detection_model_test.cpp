@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -168,6 +169,25 @@ TEST(DetectionModel, DeterministicPerSeedAndSequenceIndependentOfVisibility) {
       EXPECT_EQ(da->valve_angle_rad, db->valve_angle_rad);
     }
   }
+}
+
+TEST(DetectionModel, ScenarioCheckRejectsARangeTheModelCanNeverSee) {
+  Scenario s = TestScenario();
+  s.camera.mode = "model";
+  s.sensors.detection_model.max_range_m = 0.01;  // below camera.near_m = 0.05
+  std::vector<ScenarioIssue> issues = ValidateScenario(s);
+  const auto it = std::find_if(issues.begin(), issues.end(), [](const ScenarioIssue& i) {
+    return i.path == "/sensors/detection_model/max_range_m";
+  });
+  ASSERT_NE(it, issues.end());
+  EXPECT_NE(it->message.find("must be > camera.near_m (0.05 m)"), std::string::npos) << it->message;
+  s.camera.mode = "render";  // only the model uses it
+  issues = ValidateScenario(s);
+  EXPECT_EQ(std::count_if(issues.begin(), issues.end(),
+                          [](const ScenarioIssue& i) {
+                            return i.path == "/sensors/detection_model/max_range_m";
+                          }),
+            0);
 }
 
 }  // namespace
