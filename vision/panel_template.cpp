@@ -150,7 +150,8 @@ void ValveBoss(Canvas& c, int k, double r_boss) {
 // A label next to valve k, on the first side (below, above, left, right) that fits.
 void ValveLabel(Canvas& c, int k, double r_boss) {
   const ValveParams& v = c.panel->valves[static_cast<std::size_t>(k)];
-  const std::string text = "V" + std::to_string(k + 1);
+  std::string text(1, 'V');  // (not "V" + ...: GCC 12 warns falsely, -Wrestrict)
+  text += std::to_string(k + 1);
   const double th = 0.024;
   const double tw = TextWidth(text, th);
   const double off = r_boss + 0.034;
