@@ -116,8 +116,8 @@ TEST_F(PanelDetectorTest, TrackingWithAPriorIsAsAccurate) {
 TEST_F(PanelDetectorTest, NoDetectionWithoutThePanel) {
   const Scenario& s = *scenario_;
   Rng rng(11, "panel_detector_empty");
-  int false_detections = 0;
-  for (int i = 0; i < 24; ++i) {
+  int false_detections = 0, frames = 0;
+  for (int i = 0; i < 30; ++i) {
     // Turned away from the panel (yaw 70..290 deg), or pitched down at the seabed.
     const double yaw = DegToRad(rng.Uniform(70.0, 290.0));
     const double pitch = (i % 3 == 0) ? DegToRad(rng.Uniform(-60.0, -30.0)) : 0.0;
@@ -132,9 +132,11 @@ TEST_F(PanelDetectorTest, NoDetectionWithoutThePanel) {
     const std::optional<Pose3> prior =
         (i % 4 == 1) ? std::optional<Pose3>(MakePose(Mat3::Identity(), Vec3(0, 0, 1.5)))
                      : std::nullopt;
+    ++frames;
     if (pipeline_->Process(scene, prior)) ++false_detections;
   }
-  // Plain texture frames: random noise and the template's own bosses cut out.
+  std::printf("[ no panel ] %d false detections in %d frames\n", false_detections, frames);
+  EXPECT_GE(frames, 20);
   EXPECT_EQ(false_detections, 0);
 }
 
