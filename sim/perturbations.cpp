@@ -45,7 +45,7 @@ void Perturbations::Update(std::int64_t step, const Mat3& R_WB, std::vector<Even
     if (step == p.first) {
       Event e{t, "perturbation_start", {}};
       e.data.emplace_back("index", static_cast<std::int64_t>(i));
-      e.data.emplace_back("type", p.params.type);
+      e.data.emplace_back("kind", p.params.type);  // not "type": that key names the event
       e.data.emplace_back("frame", p.params.frame);
       if (p.params.type == "impulse") {
         AddVector("impulse_Ns", p.params.impulse_Ns, &e);

@@ -5,7 +5,8 @@
 // Timing: physics step n covers [n dt, (n+1) dt). A force push acts on the steps n with
 // round(start/dt) <= n < round((start+duration)/dt) (at least one step); an impulse J acts on
 // the single step round(start/dt) as the force J/dt. Pushes act at the B origin, in W axes or
-// in B axes (then they turn with the vehicle). Events: "perturbation_start" on the first step,
+// in B axes (then they turn with the vehicle). Events: "perturbation_start" (index, kind =
+// force/impulse, frame, the vector) on the first step,
 // "perturbation_end" on the first step without the push; "current_start" at t = 0 for any
 // current model but "none", "current_step" when a step current changes.
 //

@@ -68,7 +68,7 @@ TEST(Perturbations, BodyFramePushTurnsWithTheVehicle) {
   const auto end = EventsOfType(events, "perturbation_end");
   ASSERT_EQ(start.size(), 1u);
   ASSERT_EQ(end.size(), 1u);
-  EXPECT_EQ(EventField<std::string>(start[0], "type"), "impulse");
+  EXPECT_EQ(EventField<std::string>(start[0], "kind"), "impulse");
   EXPECT_NEAR(end[0].t_s - start[0].t_s, s.sim.physics_dt_s, 1e-12);
 }
 
