@@ -90,8 +90,8 @@ Mat3 PanelRotation(double heading_rad) {
 
 double PanelHeading(const Mat3& R_WP) { return std::atan2(R_WP(1, 2), R_WP(0, 2)); }
 
-PanelMeasurement MakePanelMeasurement(const PanelDetection& d, const Pose3& X_BC,
-                                      const Mat3& R_WB, double imu_var, double cov_scale) {
+PanelMeasurement MakePanelMeasurement(const PanelDetection& d, const Pose3& X_BC, const Mat3& R_WB,
+                                      double imu_var, double cov_scale) {
   const Mat3& R_BC = X_BC.linear();
   const Vec3 p_CP_C = d.X_CP.translation();
   const Vec3 p_BP_B = X_BC * p_CP_C;
@@ -131,11 +131,16 @@ Vec4 LandmarkFromMeasurement(const Vec3& p_WB_W, const Vec4& z, const Mat3& R_WB
 
 const char* UpdateResultName(UpdateResult result) {
   switch (result) {
-    case UpdateResult::kAccepted: return "accepted";
-    case UpdateResult::kRejected: return "rejected";
-    case UpdateResult::kInitialized: return "initialized";
-    case UpdateResult::kSkipped: return "skipped";
-    case UpdateResult::kReacquired: return "reacquired";
+    case UpdateResult::kAccepted:
+      return "accepted";
+    case UpdateResult::kRejected:
+      return "rejected";
+    case UpdateResult::kInitialized:
+      return "initialized";
+    case UpdateResult::kSkipped:
+      return "skipped";
+    case UpdateResult::kReacquired:
+      return "reacquired";
   }
   return "?";
 }
@@ -146,9 +151,8 @@ EkfSlam::EkfSlam(const NavigationParams& nav, const SensorParams& sensors, const
     : nav_(nav), X_BC_(X_BC) {
   dvl_var_ = std::max(Square(sensors.dvl.velocity_noise_m_s), kMinVariance);
   depth_var_ = std::max(Square(sensors.depth.noise_m), kMinVariance);
-  imu_var_ = nav.model_imu_orientation_noise
-                 ? Square(DegToRad(sensors.imu.orientation_noise_deg))
-                 : 0.0;
+  imu_var_ =
+      nav.model_imu_orientation_noise ? Square(DegToRad(sensors.imu.orientation_noise_deg)) : 0.0;
   gate_detection_ = ChiSquareQuantile(nav.detection_gate_probability, kLandmarkStateDim);
   gate_dvl_ = ChiSquareQuantile(nav.dvl_gate_probability, 3);
   gate_depth_ = ChiSquareQuantile(nav.depth_gate_probability, 1);
@@ -383,9 +387,8 @@ double EkfSlam::NeesLandmark(int id, const Vec3& p_WP_true, double heading_true)
 
 // ---- Valves ----------------------------------------------------------------------------------
 
-ValveEstimate ComposeValveEstimate(const LandmarkEstimate& panel_estimate,
-                                   const PanelParams& panel, int k, double angle_rad,
-                                   double angle_var_rad2) {
+ValveEstimate ComposeValveEstimate(const LandmarkEstimate& panel_estimate, const PanelParams& panel,
+                                   int k, double angle_rad, double angle_var_rad2) {
   if (k < 0 || k >= static_cast<int>(panel.valves.size())) {
     throw std::out_of_range("ComposeValveEstimate: valve index " + std::to_string(k) +
                             " not in [0, " + std::to_string(panel.valves.size()) + ")");
@@ -436,10 +439,14 @@ double ValveAngleTracker::variance_rad2(int k) const {
 
 const char* DetectionTransitionName(DetectionTransition t) {
   switch (t) {
-    case DetectionTransition::kNone: return "none";
-    case DetectionTransition::kFirstDetection: return "first_detection";
-    case DetectionTransition::kLost: return "detection_lost";
-    case DetectionTransition::kRegained: return "detection_regained";
+    case DetectionTransition::kNone:
+      return "none";
+    case DetectionTransition::kFirstDetection:
+      return "first_detection";
+    case DetectionTransition::kLost:
+      return "detection_lost";
+    case DetectionTransition::kRegained:
+      return "detection_regained";
   }
   return "?";
 }

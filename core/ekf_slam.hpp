@@ -15,8 +15,8 @@
 // Updates use the Joseph form and re-symmetrise; innovations are gated with a chi-square
 // threshold on the squared Mahalanobis distance, and a sensor gated out several times in a row
 // is re-acquired (NavigationParams::*_reacquire_after_rejections) so that a push the
-// constant-velocity model did not foresee cannot lock the filter out for good. No heap allocation after construction: the
-// state and covariance have a fixed maximum size (kMaxStateDim).
+// constant-velocity model did not foresee cannot lock the filter out for good. No heap allocation
+// after construction: the state and covariance have a fixed maximum size (kMaxStateDim).
 #include <array>
 #include <optional>
 #include <vector>
@@ -118,8 +118,7 @@ class EkfSlam {
   UpdateResult UpdateDepth(double z_W_m);
   /// Initialises landmark `landmark_id` in [0, kMaxLandmarks) from its first detection (no gate),
   /// then updates vehicle and landmark from every later one.
-  UpdateResult UpdatePanel(const PanelDetection& detection, const Mat3& R_WB,
-                           int landmark_id = 0);
+  UpdateResult UpdatePanel(const PanelDetection& detection, const Mat3& R_WB, int landmark_id = 0);
 
   double time_s() const { return t_s_; }
   int state_dim() const { return static_cast<int>(x_.size()); }
@@ -147,10 +146,10 @@ class EkfSlam {
 
  private:
   template <int M>
-  UpdateResult Update(const Eigen::Matrix<double, M, 1>& innovation,
-                      const Eigen::Matrix<double, M, Eigen::Dynamic, Eigen::RowMajor, M,
-                                          kMaxStateDim>& H,
-                      const Eigen::Matrix<double, M, M>& R, double gate);
+  UpdateResult Update(
+      const Eigen::Matrix<double, M, 1>& innovation,
+      const Eigen::Matrix<double, M, Eigen::Dynamic, Eigen::RowMajor, M, kMaxStateDim>& H,
+      const Eigen::Matrix<double, M, M>& R, double gate);
   // Consecutive rejections of one sensor, and when the first of them happened.
   struct RejectionRun {
     int count = 0;
@@ -192,9 +191,8 @@ struct ValveEstimate {
 
 /// X_WV = X_WP * X_PV(k, angle) with first-order covariance from the landmark's and the
 /// angle's (variance angle_var_rad2). k must index panel.valves (std::out_of_range otherwise).
-ValveEstimate ComposeValveEstimate(const LandmarkEstimate& panel_estimate,
-                                   const PanelParams& panel, int k, double angle_rad,
-                                   double angle_var_rad2);
+ValveEstimate ComposeValveEstimate(const LandmarkEstimate& panel_estimate, const PanelParams& panel,
+                                   int k, double angle_rad, double angle_var_rad2);
 
 /// Last known handle angle of each valve: the scenario's initial one until a detection measures
 /// it, then the latest measurement, unwrapped modulo pi (a T-bar is symmetric) next to the
@@ -253,9 +251,9 @@ struct NavigationEstimate {
   Vec3 p_WB_std_m = Vec3::Zero();
   Vec3 v_WB_std_m_s = Vec3::Zero();
   bool has_panel = false;
-  Vec3 p_WP_W = Vec3::Zero();       // valid when has_panel
-  double panel_heading_rad = 0.0;   // valid when has_panel
-  Vec4 panel_std = Vec4::Zero();    // (m, m, m, rad), valid when has_panel
+  Vec3 p_WP_W = Vec3::Zero();      // valid when has_panel
+  double panel_heading_rad = 0.0;  // valid when has_panel
+  Vec4 panel_std = Vec4::Zero();   // (m, m, m, rad), valid when has_panel
   bool panel_in_view = false;
 };
 
@@ -275,10 +273,10 @@ struct CameraTickResult {
 class Navigator {
  public:
   /// Uses scenario.navigation, .sensors, .camera (mount) and .panel (valve offsets, initial
-  /// angles). The scenario must outlive nothing: what is needed is copied.
+  /// angles); copies what it needs, so the scenario need not outlive it.
   explicit Navigator(const Scenario& scenario);
 
-  /// Starts the filter from the initial fix (Sensors::InitialFix), with the params' covariance.
+X
   void Start(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W);
   /// Known acceleration used by later predictions (zero-order hold); default zero.
   void SetAccelerationInput(const Vec3& a_WB_W) { a_WB_W_ = a_WB_W; }
@@ -290,6 +288,7 @@ class Navigator {
   CameraTickResult OnCamera(double t_s, const PanelDetection* detection);
 
   /// Valve k from the panel landmark (in view or not); empty before the first detection.
+  /// Throws std::out_of_range for k outside panel.valves.
   std::optional<ValveEstimate> valve(int k) const;
   NavigationEstimate estimate() const;
   const EkfSlam& ekf() const { return ekf_; }

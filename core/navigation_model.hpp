@@ -40,21 +40,30 @@ struct NavigationParams {
   void Serialize(A* a) {
     a->Visit("accel_psd_m2_s3", &accel_psd_m2_s3,
              {.doc = "white-acceleration PSD of the constant-velocity model per axis, m^2/s^3",
-              .min = 0.0, .exclusive_min = true});
+              .min = 0.0,
+              .exclusive_min = true});
     a->Visit("initial_position_std_m", &initial_position_std_m,
              {.doc = "initial fix: position std per axis, m", .min = 0.0, .exclusive_min = true});
     a->Visit("initial_velocity_std_m_s", &initial_velocity_std_m_s,
-             {.doc = "initial fix: velocity std per axis, m/s", .min = 0.0,
-              .exclusive_min = true});
+             {.doc = "initial fix: velocity std per axis, m/s", .min = 0.0, .exclusive_min = true});
     a->Visit("detection_gate_probability", &detection_gate_probability,
-             {.doc = "chi-square gate on panel detections (4 dof), probability", .min = 0.0,
-              .max = 1.0, .exclusive_min = true, .exclusive_max = true});
+             {.doc = "chi-square gate on panel detections (4 dof), probability",
+              .min = 0.0,
+              .max = 1.0,
+              .exclusive_min = true,
+              .exclusive_max = true});
     a->Visit("dvl_gate_probability", &dvl_gate_probability,
-             {.doc = "chi-square gate on DVL samples (3 dof), probability", .min = 0.0,
-              .max = 1.0, .exclusive_min = true, .exclusive_max = true});
+             {.doc = "chi-square gate on DVL samples (3 dof), probability",
+              .min = 0.0,
+              .max = 1.0,
+              .exclusive_min = true,
+              .exclusive_max = true});
     a->Visit("depth_gate_probability", &depth_gate_probability,
-             {.doc = "chi-square gate on depth samples (1 dof), probability", .min = 0.0,
-              .max = 1.0, .exclusive_min = true, .exclusive_max = true});
+             {.doc = "chi-square gate on depth samples (1 dof), probability",
+              .min = 0.0,
+              .max = 1.0,
+              .exclusive_min = true,
+              .exclusive_max = true});
     a->Visit("dvl_reacquire_after_rejections", &dvl_reacquire_after_rejections,
              {.doc = "consecutive DVL rejections before the next is forced in with an inflated "
                      "covariance (0: never)",
@@ -67,15 +76,16 @@ struct NavigationParams {
              {.doc = "factor on each detection's covariance", .min = 0.0, .exclusive_min = true});
     a->Visit("model_imu_orientation_noise", &model_imu_orientation_noise,
              {.doc = "add the IMU orientation noise to the DVL and detection covariances"});
-    a->Visit("valve_angle_std_deg", &valve_angle_std_deg,
-             {.doc = "assumed std of a measured handle angle, deg", .min = 0.0,
-              .exclusive_min = true});
+    a->Visit(
+        "valve_angle_std_deg", &valve_angle_std_deg,
+        {.doc = "assumed std of a measured handle angle, deg", .min = 0.0, .exclusive_min = true});
     a->Visit("initial_valve_angle_std_deg", &initial_valve_angle_std_deg,
              {.doc = "std of the scenario's initial handle angles before a measurement, deg",
-              .min = 0.0, .exclusive_min = true});
-    a->Visit("lost_after_missed_ticks", &lost_after_missed_ticks,
-             {.doc = "camera ticks without an accepted detection before the panel is lost",
-              .min = 1});
+              .min = 0.0,
+              .exclusive_min = true});
+    a->Visit(
+        "lost_after_missed_ticks", &lost_after_missed_ticks,
+        {.doc = "camera ticks without an accepted detection before the panel is lost", .min = 1});
   }
 };
 

@@ -21,7 +21,8 @@ struct ImuParams {
   void Serialize(A* a) {
     a->Visit("rate_hz", &rate_hz, {.doc = "sample rate, Hz", .min = 0.0, .exclusive_min = true});
     a->Visit("orientation_noise_deg", &orientation_noise_deg,
-             {.doc = "orientation noise std per axis (small rotation in W), deg", .min = 0.0,
+             {.doc = "orientation noise std per axis (small rotation in W), deg",
+              .min = 0.0,
               .max = 10.0});
     a->Visit("angular_rate_noise_deg_s", &angular_rate_noise_deg_s,
              {.doc = "body angular rate noise std per axis, deg/s", .min = 0.0});
@@ -30,8 +31,8 @@ struct ImuParams {
 
 struct DvlParams {
   double rate_hz = 5.0;
-  double velocity_noise_m_s = 0.01;     // per-axis std of the body velocity
-  double dropout_probability = 0.0;     // chance a sample is missing (lost bottom lock)
+  double velocity_noise_m_s = 0.01;  // per-axis std of the body velocity
+  double dropout_probability = 0.0;  // chance a sample is missing (lost bottom lock)
 
   template <class A>
   void Serialize(A* a) {
@@ -58,21 +59,23 @@ struct DepthParams {
 // panel counts as visible, and how often detections go missing or wrong. Its pose noise is
 // camera.model_position_noise_m and camera.model_yaw_noise_deg.
 struct DetectionModelParams {
-  double max_range_m = 3.0;           // panel centre farther than this from the camera: unseen
-  double max_incidence_deg = 60.0;    // view ray to panel normal; more oblique: unseen
-  double dropout_probability = 0.0;   // a visible panel still goes undetected
-  double outlier_probability = 0.0;   // a detection carries a wrong pose (for gating tests)
-  double outlier_offset_m = 0.5;      // position error of an outlier, m
-  double outlier_yaw_deg = 30.0;      // heading error of an outlier, deg
-  double valve_angle_noise_deg = 1.0; // handle-angle noise std, deg
+  double max_range_m = 3.0;            // panel centre farther than this from the camera: unseen
+  double max_incidence_deg = 60.0;     // view ray to panel normal; more oblique: unseen
+  double dropout_probability = 0.0;    // a visible panel still goes undetected
+  double outlier_probability = 0.0;    // a detection carries a wrong pose (for gating tests)
+  double outlier_offset_m = 0.5;       // position error of an outlier, m
+  double outlier_yaw_deg = 30.0;       // heading error of an outlier, deg
+  double valve_angle_noise_deg = 1.0;  // handle-angle noise std, deg
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("max_range_m", &max_range_m,
-             {.doc = "max camera-to-panel-centre distance for a detection, m", .min = 0.0,
+             {.doc = "max camera-to-panel-centre distance for a detection, m",
+              .min = 0.0,
               .exclusive_min = true});
     a->Visit("max_incidence_deg", &max_incidence_deg,
-             {.doc = "max angle between the view ray and the panel normal, deg", .min = 0.0,
+             {.doc = "max angle between the view ray and the panel normal, deg",
+              .min = 0.0,
               .max = 90.0});
     a->Visit("dropout_probability", &dropout_probability,
              {.doc = "probability a visible panel is not detected", .min = 0.0, .max = 1.0});

@@ -30,9 +30,7 @@ DetectionModel::DetectionModel(const Scenario& s)
       X_WP_(s.panel.X_WP()),
       rng_(s.seed, "detection_model") {}
 
-Pose3 DetectionModel::TrueX_CP(const Pose3& X_WB) const {
-  return (X_WB * X_BC_).inverse() * X_WP_;
-}
+Pose3 DetectionModel::TrueX_CP(const Pose3& X_WB) const { return (X_WB * X_BC_).inverse() * X_WP_; }
 
 bool DetectionModel::InImage(const Vec3& p_C) const {
   if (!(p_C.z() > camera_.near_m)) return false;

@@ -41,7 +41,8 @@ ImuSample Sensors::SampleImu(double t_s, const VehicleState& truth) {
   // Measured = exp(-dphi) * true, so that true = exp(dphi) * measured as the filter assumes.
   const Vec3 dphi_W = NormalVec3(imu_rng_, DegToRad(p.orientation_noise_deg));
   imu.R_WB = RotationFromVector(-dphi_W) * R_WB;
-  imu.w_WB_B = R_WB.transpose() * truth.w_WB_W + NormalVec3(imu_rng_, DegToRad(p.angular_rate_noise_deg_s));
+  imu.w_WB_B =
+      R_WB.transpose() * truth.w_WB_W + NormalVec3(imu_rng_, DegToRad(p.angular_rate_noise_deg_s));
   return imu;
 }
 
@@ -60,8 +61,8 @@ void Sensors::Sample(std::int64_t step, const VehicleState& truth, SensorReading
     }
   }
   if (step % depth_period_ == 0) {
-    out->depth = DepthSample{t_s, truth.X_WB.translation().z() +
-                                      depth_rng_.Normal(0.0, params_.depth.noise_m)};
+    out->depth = DepthSample{
+        t_s, truth.X_WB.translation().z() + depth_rng_.Normal(0.0, params_.depth.noise_m)};
   }
 }
 

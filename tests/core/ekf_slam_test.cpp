@@ -314,7 +314,8 @@ TEST(EkfSlam, DvlImuNoiseTermMatchesMonteCarlo) {
   EXPECT_NEAR(ekf.last_mahalanobis_sq(), y.dot(expected.inverse() * y), 1e-6);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
-      EXPECT_NEAR(sum(i, j) / kSamples, expected(i, j), 0.04 * std::sqrt(expected(i, i) * expected(j, j)));
+      EXPECT_NEAR(sum(i, j) / kSamples, expected(i, j),
+                  0.04 * std::sqrt(expected(i, i) * expected(j, j)));
 }
 
 TEST(EkfSlam, CovarianceStaysSymmetricPositiveDefiniteUnderHarshUpdates) {
@@ -355,7 +356,8 @@ TEST(EkfSlam, GatesRejectOutliersAndLeaveTheStateUnchanged) {
   EXPECT_EQ(ekf.UpdatePanel(wrong, f.R_WB), UpdateResult::kRejected);
   EXPECT_GT(ekf.last_mahalanobis_sq(), ekf.detection_gate());
   PanelDetection turned = f.TrueDetection();
-  turned.X_CP.linear() = Eigen::AngleAxisd(0.5, Vec3::UnitY()).toRotationMatrix() * turned.X_CP.linear();
+  turned.X_CP.linear() =
+      Eigen::AngleAxisd(0.5, Vec3::UnitY()).toRotationMatrix() * turned.X_CP.linear();
   EXPECT_EQ(ekf.UpdatePanel(turned, f.R_WB), UpdateResult::kRejected);
   EXPECT_EQ(ekf.UpdateDvl(f.R_WB.transpose() * f.v_WB + Vec3(0.5, 0, 0), f.R_WB),
             UpdateResult::kRejected);

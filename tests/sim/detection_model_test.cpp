@@ -34,8 +34,8 @@ TEST(DetectionModel, VisibilityRule) {
   Scenario s = TestScenario();
   const DetectionModel m(s);
   EXPECT_TRUE(m.Visible(VehicleAt(kStart, 0.0)));
-  EXPECT_FALSE(m.Visible(VehicleAt(kStart, kPi)));                   // behind the camera
-  EXPECT_FALSE(m.Visible(VehicleAt(kStart, DegToRad(40.0))));        // outside the 64 deg HFOV
+  EXPECT_FALSE(m.Visible(VehicleAt(kStart, kPi)));             // behind the camera
+  EXPECT_FALSE(m.Visible(VehicleAt(kStart, DegToRad(40.0))));  // outside the 64 deg HFOV
   EXPECT_TRUE(m.Visible(VehicleAt(kStart, DegToRad(10.0))));
   EXPECT_TRUE(m.Visible(VehicleAt(kStart - Vec3(1.0, 0, 0), 0.0)));   // 2.5 m
   EXPECT_FALSE(m.Visible(VehicleAt(kStart - Vec3(3.0, 0, 0), 0.0)));  // beyond max_range_m
@@ -160,8 +160,7 @@ TEST(DetectionModel, DeterministicPerSeedAndSequenceIndependentOfVisibility) {
     // b looks away every other tick; draws per call are fixed, so a and b stay in step.
     const bool away = i % 2 == 1;
     const std::optional<PanelDetection> da = a.Detect(VehicleAt(kStart, 0.0), angles);
-    const std::optional<PanelDetection> db =
-        b.Detect(VehicleAt(kStart, away ? kPi : 0.0), angles);
+    const std::optional<PanelDetection> db = b.Detect(VehicleAt(kStart, away ? kPi : 0.0), angles);
     ASSERT_TRUE(da.has_value());
     EXPECT_EQ(db.has_value(), !away);
     if (db) {

@@ -42,7 +42,8 @@ Scenario NavScenario(std::uint64_t seed) {
 // Station keeping around a slowly moving set point, as an acceleration command from the
 // estimate, saturated at 0.3 m/s^2 per axis.
 Vec3 StationKeeping(double t, const Navigator& nav) {
-  const Vec3 p_sp(0.15 * std::sin(0.2 * t), 0.15 * std::sin(0.13 * t), 5.0 + 0.05 * std::sin(0.3 * t));
+  const Vec3 p_sp(0.15 * std::sin(0.2 * t), 0.15 * std::sin(0.13 * t),
+                  5.0 + 0.05 * std::sin(0.3 * t));
   const Vec3 v_sp(0.03 * std::cos(0.2 * t), 0.0195 * std::cos(0.13 * t), 0.015 * std::cos(0.3 * t));
   const Vec3 a = 1.0 * (p_sp - nav.ekf().p_WB_W()) + 1.5 * (v_sp - nav.ekf().v_WB_W());
   return a.cwiseMax(-0.3).cwiseMin(0.3);
@@ -72,7 +73,8 @@ struct KinematicTruth {
   }
   VehicleState State(double t) const {
     VehicleState s;
-    s.X_WB = MakePose(RotationFromRpy(0.02 * std::sin(0.5 * t), 0.03 * std::sin(0.4 * t), Yaw(t)), p);
+    s.X_WB =
+        MakePose(RotationFromRpy(0.02 * std::sin(0.5 * t), 0.03 * std::sin(0.4 * t), Yaw(t)), p);
     s.v_WB_W = v;
     return s;
   }
@@ -95,9 +97,9 @@ struct Trace {
 
 struct RunOptions {
   double duration_s = 30.0;
-  double outage_start_s = 1e9, outage_end_s = 1e9;  // camera detections suppressed
-  bool known_acceleration = true;                   // kinematic truth only
-  double push_start_s = 1e9, push_duration_s = 0.0; // dynamic truth only: an unforeseen push
+  double outage_start_s = 1e9, outage_end_s = 1e9;   // camera detections suppressed
+  bool known_acceleration = true;                    // kinematic truth only
+  double push_start_s = 1e9, push_duration_s = 0.0;  // dynamic truth only: an unforeseen push
   Vec3 push_force_W_N = Vec3::Zero();
 };
 
@@ -122,7 +124,8 @@ void CameraTick(double t, int tick, const VehicleState& truth, const Scenario& s
     tr->inliers_rejected += r.update == UpdateResult::kRejected;
   }
   if (r.transition == DetectionTransition::kLost && tr->lost_at_s < 0) tr->lost_at_s = t;
-  if (r.transition == DetectionTransition::kRegained && tr->regained_at_s < 0) tr->regained_at_s = t;
+  if (r.transition == DetectionTransition::kRegained && tr->regained_at_s < 0)
+    tr->regained_at_s = t;
   tr->lost_events += r.transition == DetectionTransition::kLost;
   tr->regained_events += r.transition == DetectionTransition::kRegained;
   if (!nav->ekf().has_landmark(0)) return;
@@ -158,7 +161,8 @@ Trace RunLoop(const Scenario& s, const RunOptions& o, TruthAt truth_at, Advance 
     const SensorUpdateResult u = nav.OnSensors(readings);
     tr.reacquired += (u.dvl == UpdateResult::kReacquired) + (u.depth == UpdateResult::kReacquired);
     if (step % camera_period == 0) {
-      CameraTick(t, static_cast<int>(step / camera_period), truth, s, o, &dm, &nav, &detection, &tr);
+      CameraTick(t, static_cast<int>(step / camera_period), truth, s, o, &dm, &nav, &detection,
+                 &tr);
     }
     if (step % control_period == 0) {
       a_cmd = StationKeeping(t, nav);
@@ -181,7 +185,11 @@ Trace RunWorld(const Scenario& s, const RunOptions& o, double mass_kg) {
   World world(s);
   double t_now = 0.0;
   return RunLoop(
-      s, o, [&](double t) { t_now = t; return world.vehicle(); },
+      s, o,
+      [&](double t) {
+        t_now = t;
+        return world.vehicle();
+      },
       [&](const Vec3& a_cmd) {
         const Vec3 disturbance(8.0 * std::sin(0.5 * t_now), 6.0 * std::sin(0.37 * t_now + 1.0),
                                4.0 * std::sin(0.23 * t_now));
@@ -233,9 +241,10 @@ TEST(Navigation, NeesIsConsistentOverFiftySeededRunsAndTheLandmarkWaitsForItsDet
     inside += anees >= lo && anees <= hi;
   }
   const double anees_p = sum_p / n, anees_l = sum_l / n, frac = double(inside) / n;
-  std::printf("vehicle position ANEES %.3f (95%% band for %d runs: [%.3f, %.3f]); %.1f%% of %zu "
-              "ticks inside\nlandmark ANEES %.3f (band [%.3f, %.3f])\n",
-              anees_p, kRuns, lo, hi, 100.0 * frac, n, anees_l, lo4, hi4);
+  std::printf(
+      "vehicle position ANEES %.3f (95%% band for %d runs: [%.3f, %.3f]); %.1f%% of %zu "
+      "ticks inside\nlandmark ANEES %.3f (band [%.3f, %.3f])\n",
+      anees_p, kRuns, lo, hi, 100.0 * frac, n, anees_l, lo4, hi4);
   EXPECT_GE(anees_p, lo);
   EXPECT_LE(anees_p, hi);
   EXPECT_GE(frac, 0.85);
@@ -250,8 +259,11 @@ TEST(Navigation, InjectedFalseDetectionsAreRejectedByTheGate) {
   o.duration_s = 40.0;
   const Trace tr = RunKinematic(s, o);
   std::printf("outliers %d, rejected %d; inliers rejected %d; error RMS %.4f m\n", tr.outliers,
-              tr.outliers_rejected, tr.inliers_rejected,
-              std::sqrt(Mean([&] { auto e = tr.error_m; for (double& x : e) x *= x; return e; }())));
+              tr.outliers_rejected, tr.inliers_rejected, std::sqrt(Mean([&] {
+                auto e = tr.error_m;
+                for (double& x : e) x *= x;
+                return e;
+              }())));
   ASSERT_GT(tr.outliers, 15);
   // The very first detection initialises without a gate; every later outlier must be caught.
   EXPECT_GE(tr.outliers_rejected, tr.outliers - 1);
@@ -303,12 +315,13 @@ TEST(Navigation, DynamicVehicleAccuracyOutageAndRecovery) {
     const Trace tr = RunWorld(s, o, mass);
     ASSERT_GE(tr.first_detection_tick, 0);
     const OutageStats st = Summarise(tr);
-    std::printf("run %d: RMS in view %.4f m, outage max %.4f m (from %.4f to %.4f), std %.4f -> "
-                "%.4f -> %.4f m, recovered RMS %.4f m, lost at %.1f s, regained at %.1f s, "
-                "mean NEES %.2f\n",
-                run, st.rms_in_view, st.max_outage, st.error_outage_start, st.error_outage_end,
-                st.std_before, st.std_outage_end, st.std_after, st.rms_recovered, tr.lost_at_s,
-                tr.regained_at_s, Mean(tr.nees_p));
+    std::printf(
+        "run %d: RMS in view %.4f m, outage max %.4f m (from %.4f to %.4f), std %.4f -> "
+        "%.4f -> %.4f m, recovered RMS %.4f m, lost at %.1f s, regained at %.1f s, "
+        "mean NEES %.2f\n",
+        run, st.rms_in_view, st.max_outage, st.error_outage_start, st.error_outage_end,
+        st.std_before, st.std_outage_end, st.std_after, st.rms_recovered, tr.lost_at_s,
+        tr.regained_at_s, Mean(tr.nees_p));
     EXPECT_LE(st.max_outage, 0.15);
     EXPECT_GT(st.std_outage_end, 2.0 * st.std_before) << "uncertainty grows without the panel";
     EXPECT_LT(st.std_after, 1.5 * st.std_before) << "and shrinks once it is seen again";
@@ -323,9 +336,10 @@ TEST(Navigation, DynamicVehicleAccuracyOutageAndRecovery) {
     sum_nees += Mean(tr.nees_p) / kRuns;
   }
   const double rms = std::sqrt(sum2_in_view / kRuns);
-  std::printf("dynamic: position RMS in view %.4f m, max during the 10 s outage %.4f m, mean "
-              "error growth over the outage %.4f m, mean NEES %.2f (3 dof)\n",
-              rms, max_outage, growth, sum_nees);
+  std::printf(
+      "dynamic: position RMS in view %.4f m, max during the 10 s outage %.4f m, mean "
+      "error growth over the outage %.4f m, mean NEES %.2f (3 dof)\n",
+      rms, max_outage, growth, sum_nees);
   EXPECT_LE(rms, 0.03);
 }
 
@@ -358,8 +372,10 @@ TEST(Navigation, RecoversFromAnUnforeseenPush) {
   s.navigation.detection_reacquire_after_rejections = 0;
   const Trace gated = RunWorld(s, o, mass);
   const double gated_after = max_error_after(gated, 13.0, 20.0);
-  std::printf("push: max error %.4f m in the 3 s after it, %.4f m later (%d re-acquisitions); "
-              "a pure gate: %.4f m later\n", during, after, tr.reacquired, gated_after);
+  std::printf(
+      "push: max error %.4f m in the 3 s after it, %.4f m later (%d re-acquisitions); "
+      "a pure gate: %.4f m later\n",
+      during, after, tr.reacquired, gated_after);
   EXPECT_GE(tr.reacquired, 1);
   EXPECT_LE(during, 0.15);
   EXPECT_LE(after, 0.03);
