@@ -276,7 +276,8 @@ class Navigator {
   /// angles); copies what it needs, so the scenario need not outlive it.
   explicit Navigator(const Scenario& scenario);
 
-X
+  /// Starts the filter from the initial fix (Sensors::MakeInitialFix) with the covariance of
+  /// navigation.initial_*_std.
   void Start(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W);
   /// Known acceleration used by later predictions (zero-order hold); default zero.
   void SetAccelerationInput(const Vec3& a_WB_W) { a_WB_W_ = a_WB_W; }
