@@ -45,6 +45,10 @@ class PartCollider final : public btMultiBodyLinkCollider {
   }
 };
 
+/// The constraint solver stops iterating early once the sum of squared velocity corrections of
+/// an iteration falls below this ((m/s)^2 and (rad/s)^2: about 1e-6 m/s per row). Deterministic.
+inline constexpr double kSolverResidualThreshold = 1e-12;
+
 /// The dynamics world and its collaborators, in construction order.
 struct BulletWorld {
   btDefaultCollisionConfiguration collision_config;
@@ -53,9 +57,10 @@ struct BulletWorld {
   btMultiBodyConstraintSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
 
-  BulletWorld(int solver_iterations) {
+  BulletWorld(int solver_iterations, double residual_threshold) {
     world.setGravity(btVector3(0, 0, 0));
     world.getSolverInfo().m_numIterations = solver_iterations;
+    world.getSolverInfo().m_leastSquaresResidualThreshold = residual_threshold;
   }
 };
 

@@ -7,7 +7,7 @@ namespace valvesim {
 
 World::Impl::Impl(const Scenario& s)
     : scenario(s),
-      bullet(s.sim.solver_iterations),
+      bullet(s.sim.solver_iterations, kSolverResidualThreshold),
       vehicle(s, &bullet),
       panel(s, &bullet),
       servos(s, &bullet, vehicle.body()),
