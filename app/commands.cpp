@@ -8,7 +8,11 @@
 #include <iostream>
 
 #include "app/atomic_file.hpp"
+#include "app/episodes.hpp"
+#include "app/rendered_perception.hpp"
 #include "app/run_outputs.hpp"
+#include "scenarios/demonstration_io.hpp"
+#include "scenarios/dmp_io.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/simulation.hpp"
 
@@ -43,8 +47,8 @@ void PrintSummary(const RunSummary& s, const TimingReport& t, const fs::path& di
   out << "valvesim: " << (s.success ? "SUCCESS" : "FAILED") << " (" << s.outcome << ": "
       << s.reason << ")\n"
       << "  sim time          " << FormatDouble(s.sim_time_s) << " s in "
-      << FormatDouble(std::round(t.wall_s * 1000.0) / 1000.0) << " s wall (real-time factor "
-      << FormatDouble(std::round(t.sim_s / std::max(t.wall_s, 1e-9) * 10.0) / 10.0) << ")\n"
+      << FormatDouble(std::round(t.wall_s * 1000.0) / 1000.0) << " s wall (loop real-time factor "
+      << FormatDouble(std::round(t.sim_s / std::max(t.loop_s, 1e-9) * 10.0) / 10.0) << ")\n"
       << "  time to grasp     " << opt(s.time_to_grasp_s) << " s\n"
       << "  grasp error       " << opt(s.grasp_position_error_m) << " m, "
       << opt(s.grasp_orientation_error_deg) << " deg\n"
@@ -60,6 +64,33 @@ fs::path DataDir() {
   return fs::path(VALVESIM_SOURCE_DIR);
 }
 
+namespace {
+
+// Writes the learned model and the pilot's demonstrations beside the results.
+void WriteModelOutputs(const fs::path& dir, const DmpModel& model, const ModelSource& source) {
+  SaveDmpModel(dir / "model.json", model, "learned by valvesim run");
+  if (source.kind != "pilot") return;
+  fs::create_directories(dir / "demos");
+  for (std::size_t k = 0; k < source.recorded.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "demo_%02zu.csv", k);
+    WriteDemonstrationCsv(dir / "demos" / name, source.recorded[k].demonstration);
+  }
+}
+
+Json VisionTimingJson(const RenderedPerception* perception) {
+  Json j = Json::object();
+  if (!perception) return j;
+  const VisionTimings& t = perception->timings();
+  for (int i = 0; i < kNumVisionStages; ++i) {
+    j[VisionStageName(static_cast<VisionStage>(i))] = t.seconds[static_cast<std::size_t>(i)];
+  }
+  j["frames"] = t.frames;
+  return j;
+}
+
+}  // namespace
+
 int RunCommand(const RunOptions& options, std::ostream& out) {
   SteadyClock clock;
   const double t_start = clock.Seconds();
@@ -74,8 +105,16 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
                      ec.message());
   }
 
+  ModelSource source;
+  std::ostream& log = std::cerr;
+  const DmpModel model = ObtainModel(scenario, log, &source);
+  const double t_learned = clock.Seconds();
+
   RunRecorder recorder(options.out_dir, scenario.output.trajectory_csv);
-  Simulation sim(scenario, {.observer = &recorder, .clock = &clock});
+  const auto perception = MakePerception(scenario, options.out_dir / "frames",
+                                         scenario.output.save_frames_every, &clock);
+  Simulation sim(scenario, {.mode = EpisodeSpec::Mode::kReproduce, .model = &model},
+                 {.observer = &recorder, .clock = &clock, .perception = perception.get()});
   const double t_loop = clock.Seconds();
   const bool show_progress = options.progress && ::isatty(STDERR_FILENO);
   const std::int64_t report_every = std::max<std::int64_t>(1, std::llround(1.0 / scenario.sim.physics_dt_s));
@@ -89,17 +128,55 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
 
   TimingReport timing;
   timing.wall_s = clock.Seconds() - t_start;
-  timing.setup_s = t_loop - t_start;
+  timing.setup_s = t_loop - t_learned;
+  timing.learning_s = t_learned - t_start;
   timing.sim_s = summary.sim_time_s;
+  timing.loop_s = clock.Seconds() - t_loop;
   timing.stage_seconds = sim.stage_seconds();
+
+  Json metrics = SummaryToJson(summary);
+  metrics["perception"] = scenario.camera.mode;
+  metrics["demonstrations"] = source.demonstrations;
+  metrics["demonstration_source"] = source.kind;
+  Json timing_json = TimingToJson(timing);
+  timing_json["vision_stages"] = VisionTimingJson(dynamic_cast<const RenderedPerception*>(perception.get()));
 
   // Publish: streams first, then the small files; each one atomically.
   recorder.Commit();
+  WriteModelOutputs(options.out_dir, model, source);
   WriteFileAtomic(options.out_dir / "scenario.resolved.json", ScenarioToJson(scenario).dump(2) + "\n");
-  WriteFileAtomic(options.out_dir / "metrics.json", SummaryToJson(summary).dump(2) + "\n");
-  WriteFileAtomic(options.out_dir / "timing.json", TimingToJson(timing).dump(2) + "\n");
+  WriteFileAtomic(options.out_dir / "metrics.json", metrics.dump(2) + "\n");
+  WriteFileAtomic(options.out_dir / "timing.json", timing_json.dump(2) + "\n");
   PrintSummary(summary, timing, options.out_dir, out);
   return summary.success ? kExitSuccess : kExitTaskFailed;
+}
+
+int DemosCommand(const DemosOptions& options, std::ostream& out) {
+  const Scenario scenario =
+      LoadScenarioFile(options.scenario, MakeLoadOptions(options.overrides, options.seed));
+  if (options.count < 1) throw UsageError("-n must be at least 1, got " + std::to_string(options.count));
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec || !fs::is_directory(options.out_dir)) {
+    throw UsageError("cannot create the output folder " + options.out_dir.string());
+  }
+  const std::vector<DemoRecord> records = RecordDemonstrations(scenario, options.count, out, options.traces ? options.out_dir : fs::path());
+  Json report = Json::array();
+  bool all_ok = true;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "demo_%02zu.csv", k);
+    const DemoRecord& r = records[k];
+    if (r.summary.success) WriteDemonstrationCsv(options.out_dir / name, r.demonstration);
+    all_ok = all_ok && r.summary.success;
+    Json entry = SummaryToJson(r.summary);
+    entry["file"] = r.summary.success ? Json(name) : Json(nullptr);
+    entry["samples"] = r.demonstration.size();
+    report.push_back(entry);
+  }
+  WriteFileAtomic(options.out_dir / "demos.json", report.dump(2) + "\n");
+  out << "valvesim: " << records.size() << " demonstrations in " << options.out_dir.string() << "\n";
+  return all_ok ? kExitSuccess : kExitTaskFailed;
 }
 
 int ValidateCommand(const std::vector<fs::path>& files, const std::vector<std::string>& overrides,

@@ -31,7 +31,22 @@ struct RunOptions {
   bool progress = true;                // on stderr, only when it is a terminal
 };
 
+/// Learns (from the scenario's demonstration files, or from demonstrations the pilot records
+/// now), reproduces, and writes the outputs in options.out_dir.
 int RunCommand(const RunOptions& options, std::ostream& out);
+
+struct DemosOptions {
+  std::filesystem::path scenario;      // required
+  std::filesystem::path out_dir = "out/demos";
+  int count = 5;
+  bool traces = false;                 // also each episode's trajectory.csv and events.jsonl
+  std::vector<std::string> overrides;
+  std::optional<std::uint64_t> seed;
+};
+
+/// Records `count` pilot demonstrations: out_dir/demo_NN.csv and out_dir/demos.json (and with
+/// traces, out_dir/demo_NN/ with the episode's trajectory and events).
+int DemosCommand(const DemosOptions& options, std::ostream& out);
 int ValidateCommand(const std::vector<std::filesystem::path>& files,
                     const std::vector<std::string>& overrides, std::ostream& out);
 int SchemaCommand(const std::filesystem::path& out_file, std::ostream& out);

@@ -24,6 +24,15 @@ int main(int argc, char** argv) {
                       "--set vehicle/mass_kg=100 --set camera/mode=model");
   run_cmd->add_flag("!--no-progress", run.progress, "No progress line on stderr");
 
+  DemosOptions demos;
+  auto* demos_cmd = app.add_subcommand("demos", "Record demonstrations with the simulated pilot");
+  demos_cmd->add_option("scenario", demos.scenario, "Scenario file")->required();
+  demos_cmd->add_option("-o,--out", demos.out_dir, "Output folder")->capture_default_str();
+  demos_cmd->add_option("-n,--count", demos.count, "How many")->capture_default_str();
+  demos_cmd->add_option("--seed", demos.seed, "Override the scenario's seed");
+  demos_cmd->add_flag("--traces", demos.traces, "Also write each episode's trajectory and events");
+  demos_cmd->add_option("--set", demos.overrides, "Override a field as in run");
+
   std::vector<std::filesystem::path> validate_files;
   std::vector<std::string> validate_overrides;
   auto* validate_cmd = app.add_subcommand("validate", "Check scenario files; print ok or every error");
@@ -66,6 +75,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run_cmd) return RunCommand(run, std::cout);
+    if (*demos_cmd) return DemosCommand(demos, std::cout);
     if (*validate_cmd) return ValidateCommand(validate_files, validate_overrides, std::cout);
     if (*schema_cmd) return SchemaCommand(schema_out, std::cout);
     if (*template_cmd) return TemplateCommand(template_opts, std::cout);

@@ -92,8 +92,12 @@ OJson TimingToJson(const TimingReport& t) {
   OJson j;
   j["wall_s"] = t.wall_s;
   j["sim_s"] = t.sim_s;
-  j["real_time_factor"] = t.wall_s > 0 ? t.sim_s / t.wall_s : 0.0;
+  // Of the reproduction episode's loop (learning and setup excluded): what a sweep pays per
+  // simulated second.
+  j["real_time_factor"] = t.loop_s > 0 ? t.sim_s / t.loop_s : 0.0;
   j["setup_s"] = t.setup_s;
+  j["learning_s"] = t.learning_s;
+  j["loop_s"] = t.loop_s;
   OJson stages = OJson::object();
   for (int i = 0; i < kNumStages; ++i) {
     stages[StageName(static_cast<Stage>(i))] = t.stage_seconds[static_cast<std::size_t>(i)];

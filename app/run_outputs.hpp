@@ -40,7 +40,9 @@ struct TimingReport {
   double wall_s = 0.0;
   double sim_s = 0.0;
   std::array<double, kNumStages> stage_seconds{};
-  double setup_s = 0.0;
+  double setup_s = 0.0;     // building the world and the perception
+  double learning_s = 0.0;  // recording demonstrations and learning the DMP
+  double loop_s = 0.0;      // the reproduction episode's loop
 };
 nlohmann::ordered_json TimingToJson(const TimingReport& timing);
 

@@ -152,7 +152,7 @@ int RenderCommand(const RenderOptions& options, std::ostream& out) {
     throw UsageError("--at must be in [0, sim.duration_s = " + std::to_string(scenario.sim.duration_s) +
                      "] s, got " + std::to_string(options.at_s));
   }
-  Simulation sim(scenario, {});
+  Simulation sim(scenario, EpisodeSpec{}, {});
   while (sim.time_s() + 0.5 * scenario.sim.physics_dt_s < options.at_s && sim.Step()) {
   }
   CameraPipeline camera(scenario);

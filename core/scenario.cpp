@@ -122,6 +122,16 @@ std::vector<ScenarioIssue> ValidateScenario(const Scenario& s) {
                                     std::to_string(rank));
   }
   for (std::size_t i = 0; i < s.vehicle.thrusters.size(); ++i) {
+    const std::string& name = s.vehicle.thrusters[i].name;
+    const std::string path = "/vehicle/thrusters/" + std::to_string(i) + "/name";
+    if (name.empty() || name.size() > 32 ||
+        name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos) {
+      c.Add(path, "must be 1-32 characters of a-z, 0-9 and _ (it names a trajectory column), got \"" +
+                      name + "\"");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (s.vehicle.thrusters[j].name == name) c.Add(path, "must be unique, \"" + name + "\" repeats");
+    }
     c.UnitVector("/vehicle/thrusters/" + std::to_string(i) + "/direction_B",
                  s.vehicle.thrusters[i].direction_B);
   }

@@ -10,14 +10,15 @@
 #include "core/arm_model.hpp"
 #include "core/camera_model.hpp"
 #include "core/controller_model.hpp"
+#include "core/navigation_model.hpp"
 #include "core/demonstration.hpp"
 #include "core/dmp_model.hpp"
-#include "core/navigation_model.hpp"
 #include "core/panel_model.hpp"
 #include "core/perturbation_model.hpp"
 #include "core/sensor_model.hpp"
 #include "core/serialize.hpp"
 #include "core/vehicle_model.hpp"
+#include "core/velocity_controller.hpp"
 #include "core/vision_model.hpp"
 
 namespace valvesim {
@@ -27,6 +28,7 @@ struct SimParams {
   double duration_s = 60.0;      // end of the run (the task's timeout)
   double control_rate_hz = 20.0;
   double log_rate_hz = 10.0;     // rows of trajectory.csv
+  int solver_iterations = 30;    // Bullet constraint solver (PGS) iterations per step
 
   template <class A>
   void Serialize(A* a) {
@@ -38,14 +40,42 @@ struct SimParams {
              {.doc = "controller rate, Hz", .min = 0.0, .exclusive_min = true});
     a->Visit("log_rate_hz", &log_rate_hz,
              {.doc = "trajectory.csv row rate, Hz", .min = 0.0, .exclusive_min = true});
+    a->Visit("solver_iterations", &solver_iterations,
+             {.doc = "constraint solver iterations per physics step (joint servos, grasp, "
+                     "contacts)",
+              .min = 1, .max = 1000});
+  }
+};
+
+/// Collisions of the vehicle, arm and jaws with the panel and its valves.
+struct ContactParams {
+  double friction = 0.5;             // Coulomb coefficient of every contact
+  double restitution = 0.0;
+  double event_impulse_Ns = 0.5;     // a contact whose impulse in one step exceeds this is an event
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("friction", &friction, {.doc = "contact friction coefficient", .min = 0.0});
+    a->Visit("restitution", &restitution, {.doc = "contact restitution", .min = 0.0, .max = 1.0});
+    a->Visit("event_impulse_Ns", &event_impulse_Ns,
+             {.doc = "contact impulse in one physics step above which a contact is recorded as "
+                     "an event, N s",
+              .min = 0.0});
   }
 };
 
 struct TaskParams {
   int valve_index = 1;                     // which valve of panel.valves to turn
   double turn_deg = 90.0;                  // how far to turn it (signed, about z_V)
-  double grasp_position_tolerance_m = 0.012;   // jaws centre to cross-bar axis
+  double grasp_position_tolerance_m = 0.012;   // E (between the jaws) to the grasp point V
   double grasp_angle_tolerance_deg = 12.0;     // jaws to cross-bar alignment
+  double wait_for_valve_timeout_s = 20.0;  // no panel landmark by then: lost_valve
+  double grasp_trigger_distance_m = 0.006; // close when the estimated |p_VE| is below this ...
+  double grasp_settle_s = 0.5;             // ... for this long, once the reach has played out
+  double reach_timeout_s = 30.0;           // after the DMP played out, give up reaching then
+  double turn_rate_rad_s = 0.3;            // wrist roll rate while turning
+  double turn_tolerance_deg = 5.0;         // turned this close to turn_deg counts as turned
+  double collision_impulse_Ns = 20.0;      // a contact impulse above this aborts: collision
 
   template <class A>
   void Serialize(A* a) {
@@ -55,6 +85,25 @@ struct TaskParams {
              {.doc = "closing the gripper grasps only within this distance, m", .min = 0.0});
     a->Visit("grasp_angle_tolerance_deg", &grasp_angle_tolerance_deg,
              {.doc = "... and within this angle of the cross-bar, deg", .min = 0.0, .max = 90.0});
+    a->Visit("wait_for_valve_timeout_s", &wait_for_valve_timeout_s,
+             {.doc = "abort with lost_valve if the panel is not found by then, s", .min = 0.0,
+              .exclusive_min = true});
+    a->Visit("grasp_trigger_distance_m", &grasp_trigger_distance_m,
+             {.doc = "close the gripper when the estimated E-to-valve distance is below this, m",
+              .min = 0.0, .exclusive_min = true});
+    a->Visit("grasp_settle_s", &grasp_settle_s,
+             {.doc = "... held for this long after the DMP has played out, s", .min = 0.0});
+    a->Visit("reach_timeout_s", &reach_timeout_s,
+             {.doc = "time allowed after the DMP has played out to satisfy the trigger, s",
+              .min = 0.0, .exclusive_min = true});
+    a->Visit("turn_rate_rad_s", &turn_rate_rad_s,
+             {.doc = "wrist roll rate while turning the valve, rad/s", .min = 0.0,
+              .exclusive_min = true});
+    a->Visit("turn_tolerance_deg", &turn_tolerance_deg,
+             {.doc = "a turn within this of turn_deg succeeds, deg", .min = 0.0, .max = 90.0});
+    a->Visit("collision_impulse_Ns", &collision_impulse_Ns,
+             {.doc = "a contact impulse in one step above this aborts the run (collision), N s",
+              .min = 0.0, .exclusive_min = true});
   }
 };
 
@@ -77,8 +126,10 @@ struct Scenario {
   std::uint64_t seed = 1;
   SimParams sim;
   VehicleParams vehicle;
+  VehicleControlParams vehicle_control;
   ArmParams arm;
   PanelParams panel;
+  ContactParams contacts;
   TaskParams task;
   std::vector<PushParams> perturbations;
   CurrentParams current;
@@ -99,8 +150,11 @@ struct Scenario {
     a->Visit("seed", &seed, {.doc = "master seed; every component derives its own stream"});
     a->Visit("sim", &sim, {.doc = "time step, duration and rates"});
     a->Visit("vehicle", &vehicle, {.doc = "Girona500 rigid body, hydrodynamics, thrusters"});
+    a->Visit("vehicle_control", &vehicle_control,
+             {.doc = "station keeping and body-velocity control of the vehicle"});
     a->Visit("arm", &arm, {.doc = "ECA 5E Micro arm and gripper"});
     a->Visit("panel", &panel, {.doc = "valve panel pose and valves"});
+    a->Visit("contacts", &contacts, {.doc = "collisions with the panel and valves"});
     a->Visit("task", &task, {.doc = "which valve, how far, grasp tolerances"});
     a->Visit("perturbations", &perturbations, {.doc = "scheduled pushes"});
     a->Visit("current", &current, {.doc = "water current"});

@@ -2,83 +2,188 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#include "sim/trajectory_columns.hpp"
 
 namespace valvesim {
 namespace {
 
-// One column of trajectory.csv: its name (unit in the name) and how to read it.
-struct Column {
-  const char* name;
-  double (*get)(const Simulation& sim);
-};
-
-const VehicleState Vehicle(const Simulation& sim) { return sim.world().vehicle(); }
-Vec3 Rpy(const Simulation& sim) { return RpyFromRotation(Vehicle(sim).X_WB.linear()); }
-Vec3 BodyVelocity(const Simulation& sim) {
-  const VehicleState v = Vehicle(sim);
-  return v.X_WB.linear().transpose() * v.v_WB_W;
+GripperState ToGripperState(GripperPhase phase) {
+  switch (phase) {
+    case GripperPhase::kOpen: return GripperState::kOpen;
+    case GripperPhase::kGrasped: return GripperState::kGrasped;
+    case GripperPhase::kClosedEmpty: return GripperState::kClosedEmpty;
+    case GripperPhase::kClosing:
+    case GripperPhase::kOpening: return GripperState::kMoving;
+  }
+  return GripperState::kMoving;
 }
 
-const std::vector<Column>& ColumnTable() {
-  static const std::vector<Column> kColumns = {
-      {"t_s", [](const Simulation& s) { return s.time_s(); }},
-      {"x_WB_m", [](const Simulation& s) { return Vehicle(s).X_WB.translation().x(); }},
-      {"y_WB_m", [](const Simulation& s) { return Vehicle(s).X_WB.translation().y(); }},
-      {"z_WB_m", [](const Simulation& s) { return Vehicle(s).X_WB.translation().z(); }},
-      {"roll_WB_rad", [](const Simulation& s) { return Rpy(s).x(); }},
-      {"pitch_WB_rad", [](const Simulation& s) { return Rpy(s).y(); }},
-      {"yaw_WB_rad", [](const Simulation& s) { return Rpy(s).z(); }},
-      {"u_B_m_s", [](const Simulation& s) { return BodyVelocity(s).x(); }},
-      {"v_B_m_s", [](const Simulation& s) { return BodyVelocity(s).y(); }},
-      {"w_B_m_s", [](const Simulation& s) { return BodyVelocity(s).z(); }},
-      {"q_slew_rad", [](const Simulation& s) { return s.world().joint_angles()[0]; }},
-      {"q_elevation_rad", [](const Simulation& s) { return s.world().joint_angles()[1]; }},
-      {"q_elbow_rad", [](const Simulation& s) { return s.world().joint_angles()[2]; }},
-      {"q_roll_rad", [](const Simulation& s) { return s.world().joint_angles()[3]; }},
-      {"valve_angle_rad",
-       [](const Simulation& s) { return s.world().valve_angle_rad(s.scenario().task.valve_index); }},
-  };
-  return kColumns;
+std::unique_ptr<Intervention> MakeIntervention(const Scenario& s, const EpisodeSpec& e) {
+  switch (e.mode) {
+    case EpisodeSpec::Mode::kPassive: return nullptr;
+    case EpisodeSpec::Mode::kReproduce:
+      if (!e.model) throw std::invalid_argument("a reproduction episode needs a DMP model");
+      return std::make_unique<Intervention>(s, *e.model);
+    case EpisodeSpec::Mode::kDemonstrate: return std::make_unique<Intervention>(s, e.demo_index);
+  }
+  return nullptr;
 }
 
 }  // namespace
 
-Simulation::Simulation(const Scenario& scenario, SimulationHooks hooks)
-    : scenario_(scenario), hooks_(hooks), schedule_(scenario), world_(scenario) {
+Simulation::Simulation(const Scenario& scenario, EpisodeSpec episode, SimulationHooks hooks)
+    : scenario_(scenario),
+      episode_(episode),
+      hooks_(hooks),
+      schedule_(scenario),
+      world_(scenario),
+      sensors_(scenario),
+      navigator_(scenario),
+      intervention_(MakeIntervention(scenario, episode)),
+      velocity_controller_(scenario.vehicle_control.velocity, scenario.vehicle) {
+  if (hooks_.perception) {
+    perception_ = hooks_.perception;
+  } else if (scenario.camera.mode == "model") {
+    own_perception_ = std::make_unique<ModelPerception>(scenario);
+    perception_ = own_perception_.get();
+  } else if (scenario.camera.mode == "render" && episode.mode != EpisodeSpec::Mode::kPassive) {
+    throw std::invalid_argument("camera.mode \"render\" needs the vision pipeline as perception");
+  }
   summary_.seed = scenario.seed;
-  end_step_ = static_cast<std::int64_t>(std::llround(scenario.sim.duration_s / scenario.sim.physics_dt_s));
-  p_WB_start_ = world_.vehicle().X_WB.translation();
   summary_.vehicle_excursion_m = 0.0;
   summary_.max_contact_impulse_Ns = 0.0;
-  for (const Column& c : ColumnTable()) columns_.emplace_back(c.name);
-  for (const ThrusterParams& t : scenario.vehicle.thrusters) columns_.push_back("thrust_" + t.name + "_N");
-  row_.resize(columns_.size());
+  end_step_ = std::llround(scenario.sim.duration_s / scenario.sim.physics_dt_s);
+  control_dt_s_ = 1.0 / scenario.sim.control_rate_hz;
+  const VehicleState truth = world_.vehicle();
+  p_WB_start_ = truth.X_WB.translation();
+  valve_angle_start_rad_ = world_.valve_angle_rad(scenario.task.valve_index);
+
+  // Navigation starts from a noisy fix and the sensors' first samples (step 0).
+  const InitialFix fix = sensors_.MakeInitialFix(0, truth);
+  navigator_.Start(fix.t_s, fix.p_WB_W, fix.v_WB_W);
+  sensors_.Sample(0, truth, &readings_);
+  navigator_.OnSensors(readings_);
+
+  if (episode.mode == EpisodeSpec::Mode::kReproduce) {
+    const std::size_t ticks = static_cast<std::size_t>(scenario.sim.duration_s * scenario.sim.control_rate_hz) + 1;
+    reach_tau_s_.reserve(ticks);
+    reach_p_VE_V_m_.reserve(ticks);
+  }
   events_.reserve(64);
+  columns_ = TrajectoryColumns(*this);
+  row_.resize(columns_.size());
   if (hooks_.observer) hooks_.observer->OnColumns(columns_);
+}
+
+Pose3 Simulation::X_WB_estimate() const {
+  const Mat3 R_WB = navigator_.imu() ? navigator_.imu()->R_WB : Mat3::Identity();
+  return MakePose(R_WB, navigator_.ekf().p_WB_W());
 }
 
 void Simulation::RunStage(Stage stage) {
   switch (stage) {
-    case Stage::kPerturbations:
-      world_.ApplyPerturbations();
-      break;
-    case Stage::kHydrodynamics:
-      world_.ApplyHydrodynamics();
-      break;
-    case Stage::kPhysics:
-      world_.StepPhysics();
-      break;
-    case Stage::kSensors:
-    case Stage::kCamera:
-    case Stage::kNavigation:
-    case Stage::kControl:
-    case Stage::kTask:
-      break;
-    case Stage::kMetrics:
-      LogRow();
-      break;
+    case Stage::kPerturbations: world_.ApplyPerturbations(); break;
+    case Stage::kHydrodynamics: world_.ApplyHydrodynamics(); break;
+    case Stage::kPhysics: world_.StepPhysics(); break;
+    case Stage::kSensors: SampleSensors(); break;
+    case Stage::kCamera: CameraTick(); break;
+    case Stage::kNavigation: NavigationTick(); break;
+    case Stage::kControl: ControlTick(); break;
+    case Stage::kTask: TaskTick(); break;
+    case Stage::kMetrics: LogRow(); break;
   }
 }
+
+// The state after the physics stage of step n is the state at step n + 1: sensors and the
+// camera stamp their samples with that time.
+void Simulation::SampleSensors() { sensors_.Sample(step_ + 1, world_.vehicle(), &readings_); }
+
+void Simulation::CameraTick() {
+  camera_ticked_ = perception_ != nullptr;
+  if (!perception_) return;
+  std::optional<Pose3> prior_X_CP;
+  if (const auto landmark = navigator_.ekf().landmark(0)) {
+    const Pose3 X_WC = X_WB_estimate() * scenario_.camera.X_BC();
+    prior_X_CP = X_WC.inverse() * landmark->X_WP();
+  }
+  has_detection_ = perception_->Observe(world_.scene_state(), prior_X_CP, &detection_);
+  ++summary_.camera_frames;
+}
+
+void Simulation::NavigationTick() {
+  navigator_.OnSensors(readings_);
+  if (!camera_ticked_) return;
+  camera_ticked_ = false;
+  const double t_s = static_cast<double>(step_ + 1) * scenario_.sim.physics_dt_s;
+  const CameraTickResult r = navigator_.OnCamera(t_s, has_detection_ ? &detection_ : nullptr);
+  detected_ = r.update == UpdateResult::kAccepted || r.update == UpdateResult::kInitialized;
+  if (detected_) ++summary_.detections;
+  if (has_detection_ && r.update == UpdateResult::kRejected) {
+    Emit({t_s, "detection_rejected", {{"mahalanobis_sq", navigator_.ekf().last_mahalanobis_sq()}}});
+  }
+  if (r.transition != DetectionTransition::kNone) {
+    Emit({t_s, DetectionTransitionName(r.transition), {}});
+  }
+}
+
+void Simulation::ControlTick() {
+  if (!intervention_) return;
+  InterventionInputs in;
+  in.t_s = time_s();
+  in.X_WB = X_WB_estimate();
+  if (const auto valve = navigator_.valve(scenario_.task.valve_index)) in.X_WV = valve->X_WV;
+  in.q = world_.joint_angles();
+  const GripperStatus& gripper = world_.gripper();
+  in.gripper = ToGripperState(gripper.phase);
+  if (gripper.has_check && !gripper.last_check.ok) in.grasp_failure = gripper.last_check.message;
+
+  const InterventionCommand& cmd = intervention_->Tick(in, control_dt_s_);
+  last_command_ = &cmd;
+  world_.SetJointTargets(cmd.q_target);
+  if (cmd.gripper == GripperCommand::kClose) world_.CloseGripper();
+  if (cmd.gripper == GripperCommand::kOpen) world_.OpenGripper();
+
+  // Body-velocity PID on the estimated velocity (EKF, rotated into B) and the IMU yaw rate.
+  Vec4 nu_meas = Vec4::Zero();
+  nu_meas.head<3>() = in.X_WB.linear().transpose() * navigator_.ekf().v_WB_W();
+  if (navigator_.imu()) nu_meas[3] = navigator_.imu()->w_WB_B.z();
+  world_.RequestBodyWrench(velocity_controller_.Update(cmd.nu_B, nu_meas, control_dt_s_));
+
+  if (cmd.phase_changed) Emit({in.t_s, "task_phase", {{"phase", std::string(TaskPhaseName(cmd.phase))}}});
+  if (cmd.has_controller && cmd.controller.switched) {
+    Emit({in.t_s, cmd.controller.ik_fallback ? "ik_fallback" : "control_level",
+          {{"from", std::string(ControlLevelName(cmd.controller.previous_level))},
+           {"to", std::string(ControlLevelName(cmd.controller.level))}}});
+  }
+  if (cmd.phase == TaskPhase::kReach && cmd.has_desired && episode_.mode == EpisodeSpec::Mode::kReproduce) {
+    reach_tau_s_.push_back(cmd.dmp_tau_s);
+    reach_p_VE_V_m_.push_back((world_.X_WV(scenario_.task.valve_index).inverse() * world_.X_WE()).translation());
+  }
+}
+
+void Simulation::TaskTick() {
+  if (world_.contact_stats().max_impulse_Ns > scenario_.task.collision_impulse_Ns) {
+    Finish(false, "collision", "a contact impulse exceeded task.collision_impulse_Ns");
+    return;
+  }
+  if (!intervention_ || !intervention_->finished()) return;
+  if (intervention_->phase() == TaskPhase::kFailed) {
+    Finish(false, intervention_->failure_outcome(), intervention_->failure_reason());
+  } else if (episode_.mode == EpisodeSpec::Mode::kDemonstrate) {
+    Finish(true, "demonstrated", "the pilot reached the grasp pose and the grasp held");
+  } else {
+    const double turned_deg = RadToDeg(world_.valve_angle_rad(scenario_.task.valve_index) - valve_angle_start_rad_);
+    if (std::abs(turned_deg - scenario_.task.turn_deg) <= scenario_.task.turn_tolerance_deg) {
+      Finish(true, "turned", "the valve was grasped and turned by task.turn_deg");
+    } else {
+      Finish(false, "turn_failed", "the wrist turned but the valve did not follow");
+    }
+  }
+}
+
+void Simulation::Emit(Event event) { events_.push_back(std::move(event)); }
 
 bool Simulation::Step() {
   if (finished_) return false;
@@ -92,24 +197,40 @@ bool Simulation::Step() {
     } else {
       RunStage(stage);
     }
+    if (finished_) break;
   }
   ++step_;
+  UpdateRunningMetrics();
+  if (!finished_) {
+    if (!world_.vehicle().X_WB.translation().allFinite()) {
+      Finish(false, "numerical_failure", "the vehicle state became non-finite");
+    } else if (step_ >= end_step_) {
+      Finish(false, "timeout", "the run reached sim.duration_s before the task was done");
+    }
+  }
   world_.DrainEvents(&events_);
+  std::stable_sort(events_.begin(), events_.end(),
+                   [](const Event& a, const Event& b) { return a.t_s < b.t_s; });
   if (hooks_.observer) {
     for (const Event& e : events_) hooks_.observer->OnEvent(e);
   }
   events_.clear();
-  summary_.max_contact_impulse_Ns = world_.contact_stats().max_impulse_Ns;
+  return !finished_;
+}
+
+void Simulation::UpdateRunningMetrics() {
   summary_.physics_steps = step_;
   summary_.sim_time_s = time_s();
-  const double excursion = (world_.vehicle().X_WB.translation() - p_WB_start_).norm();
-  summary_.vehicle_excursion_m = std::max(*summary_.vehicle_excursion_m, excursion);
-  if (!std::isfinite(excursion)) {
-    Finish(false, "numerical_failure", "the vehicle state became non-finite");
-  } else if (step_ >= end_step_) {
-    Finish(false, "timeout", "the run reached sim.duration_s without completing the task");
+  summary_.max_contact_impulse_Ns = world_.contact_stats().max_impulse_Ns;
+  const Vec3 p_WB = world_.vehicle().X_WB.translation();
+  const double excursion = (p_WB - p_WB_start_).norm();
+  if (std::isfinite(excursion)) {
+    summary_.vehicle_excursion_m = std::max(*summary_.vehicle_excursion_m, excursion);
   }
-  return !finished_;
+  if (schedule_.Due(Stage::kMetrics, step_ - 1)) {
+    nav_error_sq_sum_ += (navigator_.ekf().p_WB_W() - p_WB).squaredNorm();
+    ++nav_error_count_;
+  }
 }
 
 const RunSummary& Simulation::Run() {
@@ -118,15 +239,33 @@ const RunSummary& Simulation::Run() {
   return summary_;
 }
 
-SceneState Simulation::scene_state() const { return world_.scene_state(); }
-
 void Simulation::LogRow() {
   if (!hooks_.observer) return;
-  const auto& table = ColumnTable();
-  for (std::size_t i = 0; i < table.size(); ++i) row_[i] = table[i].get(*this);
-  const std::span<const double> thrusts = world_.thrusts_N();
-  for (std::size_t i = 0; i < thrusts.size(); ++i) row_[table.size() + i] = thrusts[i];
+  FillTrajectoryRow(*this, row_);
   hooks_.observer->OnRow(row_);
+}
+
+void Simulation::FillFinalMetrics() {
+  if (nav_error_count_ > 0) {
+    summary_.nav_position_rms_m = std::sqrt(nav_error_sq_sum_ / static_cast<double>(nav_error_count_));
+  }
+  if (summary_.camera_frames > 0) {
+    summary_.detection_rate =
+        static_cast<double>(summary_.detections) / static_cast<double>(summary_.camera_frames);
+  }
+  summary_.valve_turned_deg =
+      RadToDeg(world_.valve_angle_rad(scenario_.task.valve_index) - valve_angle_start_rad_);
+  if (!intervention_) return;
+  summary_.ik_fallbacks = intervention_->controller().ik_fallbacks();
+  if (intervention_->grasp_time_s()) {
+    summary_.time_to_grasp_s = *intervention_->grasp_time_s();
+    const GraspCheck& check = world_.gripper().last_check;
+    summary_.grasp_position_error_m = check.position_error_m;
+    summary_.grasp_orientation_error_deg = check.angle_error_deg;
+  }
+  if (episode_.model && reach_tau_s_.size() >= 2) {
+    summary_.rms_to_demo_mean_m = RmsToDemoMean(*episode_.model, reach_tau_s_, reach_p_VE_V_m_);
+  }
 }
 
 void Simulation::Finish(bool success, std::string outcome, std::string reason) {
@@ -134,9 +273,8 @@ void Simulation::Finish(bool success, std::string outcome, std::string reason) {
   summary_.success = success;
   summary_.outcome = std::move(outcome);
   summary_.reason = std::move(reason);
-  if (hooks_.observer) {
-    hooks_.observer->OnEvent({time_s(), "run_end", {{"outcome", summary_.outcome}}});
-  }
+  FillFinalMetrics();
+  Emit({time_s(), "run_end", {{"outcome", summary_.outcome}, {"success", success}}});
 }
 
 }  // namespace valvesim

@@ -1,0 +1,57 @@
+#pragma once
+// Episodes of a run: the pilot's demonstrations, learning, and the reproduction, sharing one
+// way of building the perception. Used by `valvesim run` and `valvesim demos`.
+//
+// Seeds: demonstration k runs with the seed DemoSeed(scenario.seed, k), so its sensor noise,
+// camera noise and pilot differ from the other demonstrations and from the reproduction, which
+// uses the scenario's seed itself. Everything stays a function of (scenario, seed).
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/demonstration.hpp"
+#include "core/dmp.hpp"
+#include "core/scenario.hpp"
+#include "sim/perception.hpp"
+#include "sim/run_observer.hpp"
+#include "sim/run_summary.hpp"
+#include "vision/stage_timer.hpp"
+
+namespace valvesim {
+
+/// The seed of demonstration k of an experiment seeded with `seed`.
+std::uint64_t DemoSeed(std::uint64_t seed, int k);
+
+/// The perception camera.mode asks for: the rendered pipeline for "render", null otherwise
+/// (the simulation then builds the noise model for "model", or has no camera for "off").
+/// Frames are saved in frames_dir every save_every frames (0: never).
+std::unique_ptr<Perception> MakePerception(const Scenario& scenario,
+                                           const std::filesystem::path& frames_dir,
+                                           int save_every, WallClock* clock);
+
+struct DemoRecord {
+  Demonstration demonstration;  // the recorded X_VE (estimated) during the pilot's reach
+  RunSummary summary;           // outcome "demonstrated" when the pilot grasped the valve
+};
+
+/// Records `count` demonstrations with the pilot, one episode each; progress lines to `log`.
+/// With a trace_dir, each episode's trajectory.csv and events.jsonl go to trace_dir/demo_NN/.
+std::vector<DemoRecord> RecordDemonstrations(const Scenario& scenario, int count, std::ostream& log,
+                                             const std::filesystem::path& trace_dir = {});
+
+/// Where the model of a run comes from.
+struct ModelSource {
+  std::string kind;                    // "files" or "pilot"
+  std::vector<DemoRecord> recorded;    // the pilot's, when kind == "pilot"
+  int demonstrations = 0;
+};
+
+/// The DMP to reproduce: learned from scenario.demonstrations.files, or from pilot_count
+/// demonstrations recorded now. Throws ScenarioError for unreadable demonstration files and
+/// std::runtime_error when no recorded demonstration succeeded.
+DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* source);
+
+}  // namespace valvesim

@@ -1,0 +1,35 @@
+#pragma once
+// The rendered camera as the loop's perception: OSMesa frame -> blur/noise -> ORB + Hough
+// (vision/camera_pipeline.hpp). Optionally saves every N-th frame, with the detection drawn
+// on it, as PNG in a folder (output.save_frames_every).
+#include <filesystem>
+#include <memory>
+
+#include "sim/perception.hpp"
+#include "sim/run_observer.hpp"
+#include "vision/camera_pipeline.hpp"
+
+namespace valvesim {
+
+class RenderedPerception final : public Perception {
+ public:
+  /// Throws std::runtime_error if the template cannot be read or no GL context can be made.
+  /// frames_dir: where to save frames (created when needed); save_every 0 saves none.
+  RenderedPerception(const Scenario& scenario, std::filesystem::path frames_dir, int save_every);
+
+  bool Observe(const SceneState& scene, const std::optional<Pose3>& prior_X_CP,
+               PanelDetection* out) override;
+
+  /// Per-stage vision timing, measured with `clock` (which must outlive this object).
+  void MeasureWith(WallClock* clock);
+  const VisionTimings& timings() const { return pipeline_.timings(); }
+
+ private:
+  const Scenario& scenario_;
+  CameraPipeline pipeline_;
+  std::filesystem::path frames_dir_;
+  int save_every_;
+  std::int64_t frame_index_ = 0;
+};
+
+}  // namespace valvesim

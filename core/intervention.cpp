@@ -1,0 +1,242 @@
+#include "core/intervention.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace valvesim {
+const char* TaskPhaseName(TaskPhase phase) {
+  switch (phase) {
+    case TaskPhase::kWaitForValve: return "wait_for_valve";
+    case TaskPhase::kReach: return "reach";
+    case TaskPhase::kGrasp: return "grasp";
+    case TaskPhase::kTurn: return "turn";
+    case TaskPhase::kRelease: return "release";
+    case TaskPhase::kDone: return "done";
+    case TaskPhase::kFailed: return "failed";
+  }
+  return "?";
+}
+
+Pose3 PoseFromVec6(const Vec6& x) { return MakePose(RotationFromRpy(Vec3(x.tail<3>())), x.head<3>()); }
+
+Vec6 Vec6FromPose(const Pose3& X_VE, const Vec3& rpy_reference_rad) {
+  Vec6 x;
+  x.head<3>() = X_VE.translation();
+  const Vec3 rpy = RpyFromRotation(X_VE.linear());
+  for (int i = 0; i < 3; ++i) x[3 + i] = UnwrapNear(rpy[i], rpy_reference_rad[i]);
+  return x;
+}
+
+Intervention::Intervention(const Scenario& scenario, Mode mode)
+    : scenario_(scenario),
+      mode_(mode),
+      task_(scenario.task),
+      arm_(scenario.arm),
+      controller_(scenario.arm, scenario.controller),
+      station_keeping_(scenario.vehicle_control.station_keeping) {
+  cmd_.q_target = ArmJoints(arm_.slew.initial_rad, arm_.elevation.initial_rad,
+                            arm_.elbow.initial_rad, arm_.roll.initial_rad);
+}
+
+Intervention::Intervention(const Scenario& scenario, const DmpModel& model)
+    : Intervention(scenario, Mode::kReproduce) {
+  dmp_.emplace(model);
+}
+
+Intervention::Intervention(const Scenario& scenario, int demo_index)
+    : Intervention(scenario, Mode::kDemonstrate) {
+  pilot_.emplace(scenario.pilot, scenario.seed, demo_index);
+  const std::size_t ticks = static_cast<std::size_t>(
+      std::ceil(scenario.sim.duration_s * scenario.sim.control_rate_hz)) + 1;
+  recording_.t_s.reserve(ticks);
+  recording_.p_VE_V_m.reserve(ticks);
+  recording_.rpy_VE_rad.reserve(ticks);
+  recording_.source = "pilot " + std::to_string(demo_index) + " (seed " +
+                      std::to_string(scenario.seed) + ")";
+}
+
+void Intervention::Enter(TaskPhase phase, double t_s) {
+  cmd_.phase = phase;
+  cmd_.phase_changed = true;
+  phase_start_s_ = t_s;
+  settled_since_s_ = -1.0;
+}
+
+void Intervention::Fail(std::string outcome, std::string reason, double t_s) {
+  failure_outcome_ = std::move(outcome);
+  failure_reason_ = std::move(reason);
+  Enter(TaskPhase::kFailed, t_s);
+}
+
+const InterventionCommand& Intervention::Tick(const InterventionInputs& in, double dt_s) {
+  cmd_.phase_changed = false;
+  cmd_.has_controller = false;
+  cmd_.has_desired = false;
+  cmd_.gripper = GripperCommand::kNone;
+  if (in.X_WV) cmd_.X_VE = in.X_WV->inverse() * in.X_WB * X_BE(arm_, in.q);
+  switch (cmd_.phase) {
+    case TaskPhase::kWaitForValve: WaitForValve(in); break;
+    case TaskPhase::kReach:
+      if (in.X_WV) {
+        Reach(in, *in.X_WV, dt_s);
+      } else {
+        Hold(in);
+      }
+      break;
+    case TaskPhase::kGrasp: Grasp(in); break;
+    case TaskPhase::kTurn: Turn(in, dt_s); break;
+    case TaskPhase::kRelease: Release(in); break;
+    case TaskPhase::kDone:
+    case TaskPhase::kFailed: Hold(in); break;
+  }
+  return cmd_;
+}
+
+void Intervention::Hold(const InterventionInputs& in) {
+  if (!hold_latched_) {
+    X_WB_hold_ = in.X_WB;
+    hold_latched_ = true;
+  }
+  const double yaw_hold = RpyFromRotation(X_WB_hold_.linear()).z();
+  cmd_.nu_B = station_keeping_.Update(in.X_WB, X_WB_hold_.translation(), yaw_hold);
+}
+
+void Intervention::StepController(const InterventionInputs& in, const DesiredEePose& target) {
+  cmd_.controller = controller_.Step(target, in.q, in.X_WB);
+  cmd_.has_controller = true;
+  cmd_.q_target = cmd_.controller.q_target;
+  cmd_.nu_B = cmd_.controller.nu_B;
+}
+
+void Intervention::WaitForValve(const InterventionInputs& in) {
+  if (!in.X_WV) {
+    if (in.t_s - phase_start_s_ > task_.wait_for_valve_timeout_s) {
+      Fail("lost_valve", "the panel was not detected within task.wait_for_valve_timeout_s",
+           in.t_s);
+    }
+    Hold(in);
+    return;
+  }
+  controller_.Reset(in.X_WB);
+  if (mode_ == Mode::kReproduce) {
+    dmp_->Reset(Vec6FromPose(cmd_.X_VE, dmp_->model().start.tail<3>()));
+  } else {
+    teleop_.emplace(in.X_WB * X_BE(arm_, in.q));
+  }
+  Enter(TaskPhase::kReach, in.t_s);
+  Reach(in, *in.X_WV, 0.0);
+}
+
+void Intervention::Reach(const InterventionInputs& in, const Pose3& X_WV, double dt_s) {
+  if (mode_ == Mode::kReproduce) {
+    ReachByDmp(in, X_WV, dt_s);
+  } else {
+    ReachByPilot(in, X_WV);
+  }
+}
+
+void Intervention::ReachByDmp(const InterventionInputs& in, const Pose3& X_WV, double dt_s) {
+  const Vec6 x_actual = Vec6FromPose(cmd_.X_VE, dmp_->state().x.tail<3>());
+  const DmpStep& step = dt_s > 0.0 ? dmp_->Step(dt_s, &x_actual) : dmp_->state();
+  cmd_.dmp_phase_s = step.s;
+  cmd_.dmp_tau_s = step.tau_s;
+  cmd_.X_VE_desired = PoseFromVec6(step.x);
+  cmd_.has_desired = true;
+  StepController(in, {.X_BE = in.X_WB.inverse() * X_WV * cmd_.X_VE_desired, .align_approach = true});
+  if (!step.finished) return;
+  if (played_out_s_ < 0.0) played_out_s_ = in.t_s;
+  // Close once E has stayed within the trigger distance of the grasp point for grasp_settle_s;
+  // after reach_timeout_s, close anyway and let the gripper's grasp test decide.
+  if (cmd_.X_VE.translation().norm() < task_.grasp_trigger_distance_m) {
+    if (settled_since_s_ < 0.0) settled_since_s_ = in.t_s;
+  } else {
+    settled_since_s_ = -1.0;
+  }
+  const bool settled = settled_since_s_ >= 0.0 && in.t_s - settled_since_s_ >= task_.grasp_settle_s;
+  if (settled || in.t_s - played_out_s_ > task_.reach_timeout_s) StartGrasp(in);
+}
+
+void Intervention::ReachByPilot(const InterventionInputs& in, const Pose3& X_WV) {
+  const Mat3 R_BV = in.X_WB.linear().transpose() * X_WV.linear();
+  const JoystickIncrement increment = pilot_->Step(in.t_s, cmd_.X_VE, R_BV);
+  teleop_->ApplyJoystick(increment, in.X_WB);
+  StepController(in, teleop_->Request(in.X_WB, in.X_WB * X_BE(arm_, in.q)));
+  const Vec3 reference = recording_.rpy_VE_rad.empty() ? Vec3::Zero() : recording_.rpy_VE_rad.back();
+  const Vec6 x = Vec6FromPose(cmd_.X_VE, reference);
+  recording_.t_s.push_back(in.t_s);
+  recording_.p_VE_V_m.push_back(x.head<3>());
+  recording_.rpy_VE_rad.push_back(x.tail<3>());
+  if (!pilot_->done()) return;
+  if (pilot_->succeeded()) {
+    StartGrasp(in);
+  } else {
+    Fail("pilot_gave_up", "the pilot did not reach the grasp pose within pilot.timeout_s", in.t_s);
+  }
+}
+
+void Intervention::StartGrasp(const InterventionInputs& in) {
+  X_WB_hold_ = in.X_WB;
+  hold_latched_ = true;
+  q_hold_ = cmd_.q_target;
+  cmd_.gripper = GripperCommand::kClose;
+  Enter(TaskPhase::kGrasp, in.t_s);
+}
+
+void Intervention::Grasp(const InterventionInputs& in) {
+  // Keep servoing E onto the grasp pose (X_VE = I) while the jaws close: the vehicle keeps
+  // moving a little, and freezing the joints would let E drift off the bar.
+  if (in.X_WV) {
+    StepController(in, {.X_BE = in.X_WB.inverse() * *in.X_WV, .align_approach = true});
+    q_hold_ = cmd_.q_target;
+  } else {
+    cmd_.q_target = q_hold_;
+    Hold(in);
+  }
+  const double patience_s = arm_.gripper.close_time_s + 2.0;
+  if (in.gripper == GripperState::kGrasped) {
+    grasp_time_s_ = in.t_s;
+    if (mode_ == Mode::kDemonstrate) {
+      cmd_.gripper = GripperCommand::kOpen;  // the demonstration ends at the grasp
+      Enter(TaskPhase::kRelease, in.t_s);
+      return;
+    }
+    roll_command_rad_ = in.q[3];
+    roll_target_rad_ = in.q[3] + DegToRad(task_.turn_deg);
+    Enter(TaskPhase::kTurn, in.t_s);
+  } else if (in.gripper == GripperState::kClosedEmpty) {
+    Fail("grasp_failed", in.grasp_failure.empty() ? "the jaws closed on nothing" : in.grasp_failure,
+         in.t_s);
+  } else if (in.t_s - phase_start_s_ > patience_s) {
+    Fail("grasp_failed", "the gripper did not finish closing", in.t_s);
+  }
+}
+
+void Intervention::Turn(const InterventionInputs& in, double dt_s) {
+  Hold(in);
+  if (in.gripper != GripperState::kGrasped) {
+    Fail("grasp_lost", "the valve slipped out of the jaws while turning", in.t_s);
+    return;
+  }
+  const double step = task_.turn_rate_rad_s * dt_s;
+  roll_command_rad_ += std::clamp(roll_target_rad_ - roll_command_rad_, -step, step);
+  cmd_.q_target = q_hold_;
+  cmd_.q_target[3] = roll_command_rad_;
+  const double remaining = std::abs(roll_target_rad_ - in.q[3]);
+  if (remaining < DegToRad(task_.turn_tolerance_deg) / 2.0) {
+    cmd_.gripper = GripperCommand::kOpen;
+    Enter(TaskPhase::kRelease, in.t_s);
+    return;
+  }
+  const double expected_s = std::abs(DegToRad(task_.turn_deg)) / task_.turn_rate_rad_s;
+  if (in.t_s - phase_start_s_ > expected_s + 15.0) {
+    Fail("turn_failed", "the wrist could not turn the valve (stuck, or torque too low)", in.t_s);
+  }
+}
+
+void Intervention::Release(const InterventionInputs& in) {
+  Hold(in);
+  if (in.gripper == GripperState::kOpen) Enter(TaskPhase::kDone, in.t_s);
+}
+
+}  // namespace valvesim

@@ -1,0 +1,141 @@
+#pragma once
+// The autonomous intervention of one episode (paper Sec. II-III; DESIGN.md loop step 8): the
+// task state machine that, each control tick, turns the navigation's estimates into arm and
+// vehicle commands through the hierarchical controller.
+//
+//   wait_for_valve  station keeping until navigation has the panel landmark (the valve pose);
+//                   lost_valve after task.wait_for_valve_timeout_s
+//   reach           reproduce the learned DMP (desired X_VE in the valve frame, closed loop on
+//                   the estimated X_VE), or, when recording, let the pilot teleoperate
+//   grasp           close the gripper on the cross-bar; the world decides whether it holds
+//   turn            roll the wrist by task.turn_deg while the vehicle keeps station
+//   release         open the gripper; then done
+//
+// Frames: X_WB is the vehicle pose estimate (EKF position, IMU orientation), X_WV the target
+// valve's estimate, X_BE(q) from the joint encoders; so X_VE = X_WV^-1 X_WB X_BE. The
+// commanded body velocity nu_B = (u, v, w [m/s], r [rad/s]) goes to the velocity controller.
+// Allocation-free per tick except the demonstration record in pilot mode (reserved upfront).
+#include <optional>
+#include <string>
+
+#include "core/demonstration.hpp"
+#include "core/dmp.hpp"
+#include "core/hierarchical_controller.hpp"
+#include "core/pilot.hpp"
+#include "core/scenario.hpp"
+#include "core/teleop.hpp"
+#include "core/velocity_controller.hpp"
+
+namespace valvesim {
+
+enum class TaskPhase : int {
+  kWaitForValve = 0,
+  kReach = 1,
+  kGrasp = 2,
+  kTurn = 3,
+  kRelease = 4,
+  kDone = 5,
+  kFailed = 6,
+};
+/// "wait_for_valve", "reach", "grasp", "turn", "release", "done", "failed".
+const char* TaskPhaseName(TaskPhase phase);
+
+/// What the gripper reports to the task (a subset of the simulation's gripper phases).
+enum class GripperState { kOpen, kMoving, kGrasped, kClosedEmpty };
+
+struct InterventionInputs {
+  double t_s = 0.0;
+  Pose3 X_WB = Pose3::Identity();        // vehicle pose estimate
+  std::optional<Pose3> X_WV;             // target valve estimate (empty before the landmark)
+  ArmJoints q = ArmJoints::Zero();       // joint encoders, rad
+  GripperState gripper = GripperState::kOpen;
+  std::string grasp_failure;             // why the last close did not hold (kClosedEmpty)
+};
+
+enum class GripperCommand { kNone, kClose, kOpen };
+
+struct InterventionCommand {
+  ArmJoints q_target = ArmJoints::Zero();
+  BodyVelocity nu_B = BodyVelocity::Zero();
+  GripperCommand gripper = GripperCommand::kNone;
+  TaskPhase phase = TaskPhase::kWaitForValve;
+  bool phase_changed = false;
+  ControllerOutput controller;           // level, switches and fallbacks of this tick
+  bool has_controller = false;           // controller was stepped this tick (reach only)
+  bool has_desired = false;              // x_VE_desired is meaningful (reach only)
+  Pose3 X_VE_desired = Pose3::Identity();
+  Pose3 X_VE = Pose3::Identity();        // estimated, when the valve estimate exists
+  double dmp_phase_s = 1.0;              // DMP phase variable s (reproduction), 1 before
+  double dmp_tau_s = 0.0;                // DMP phase time
+};
+
+class Intervention {
+ public:
+  enum class Mode { kReproduce, kDemonstrate };
+
+  /// Reproduction of `model` (must outlive nothing: it is copied). Throws std::invalid_argument
+  /// for an unusable model.
+  Intervention(const Scenario& scenario, const DmpModel& model);
+  /// Demonstration `demo_index` by the seeded pilot; records X_VE at every reach tick.
+  Intervention(const Scenario& scenario, int demo_index);
+
+  /// One control tick of length dt_s > 0.
+  const InterventionCommand& Tick(const InterventionInputs& in, double dt_s);
+
+  Mode mode() const { return mode_; }
+  TaskPhase phase() const { return cmd_.phase; }
+  bool finished() const { return phase() == TaskPhase::kDone || phase() == TaskPhase::kFailed; }
+  /// Failure outcome and reason ("lost_valve", "grasp_failed", "pilot_gave_up", ...), when failed.
+  const std::string& failure_outcome() const { return failure_outcome_; }
+  const std::string& failure_reason() const { return failure_reason_; }
+  /// Time the gripper reported the valve grasped, if it did.
+  const std::optional<double>& grasp_time_s() const { return grasp_time_s_; }
+  const HierarchicalController& controller() const { return controller_; }
+  /// Pilot mode: the demonstration recorded so far (estimated X_VE during the reach).
+  const Demonstration& recording() const { return recording_; }
+  const std::optional<DmpReproducer>& reproducer() const { return dmp_; }
+
+ private:
+  Intervention(const Scenario& scenario, Mode mode);
+  void Enter(TaskPhase phase, double t_s);
+  void Fail(std::string outcome, std::string reason, double t_s);
+  void WaitForValve(const InterventionInputs& in);
+  void Reach(const InterventionInputs& in, const Pose3& X_WV, double dt_s);
+  void ReachByDmp(const InterventionInputs& in, const Pose3& X_WV, double dt_s);
+  void ReachByPilot(const InterventionInputs& in, const Pose3& X_WV);
+  void Grasp(const InterventionInputs& in);
+  void Turn(const InterventionInputs& in, double dt_s);
+  void Release(const InterventionInputs& in);
+  void Hold(const InterventionInputs& in);
+  void StartGrasp(const InterventionInputs& in);
+  void StepController(const InterventionInputs& in, const DesiredEePose& target);
+
+  const Scenario& scenario_;
+  Mode mode_;
+  TaskParams task_;
+  ArmParams arm_;
+  HierarchicalController controller_;
+  StationKeepingController station_keeping_;
+  std::optional<DmpReproducer> dmp_;
+  std::optional<Pilot> pilot_;
+  std::optional<Teleop> teleop_;
+  Demonstration recording_;
+  InterventionCommand cmd_;
+  double phase_start_s_ = 0.0;
+  Pose3 X_WB_hold_ = Pose3::Identity();
+  ArmJoints q_hold_ = ArmJoints::Zero();
+  double roll_target_rad_ = 0.0;
+  double roll_command_rad_ = 0.0;
+  double settled_since_s_ = -1.0;     // reach: since when E has been within the trigger
+  double played_out_s_ = -1.0;        // reach: when the DMP finished playing out
+  bool hold_latched_ = false;         // X_WB_hold_ holds a real pose
+  std::optional<double> grasp_time_s_;
+  std::string failure_outcome_;
+  std::string failure_reason_;
+};
+
+/// Pose of E in V from a 6-vector (p_VE_V_m, rpy_VE_rad) and back.
+Pose3 PoseFromVec6(const Vec6& x);
+Vec6 Vec6FromPose(const Pose3& X_VE, const Vec3& rpy_reference_rad);
+
+}  // namespace valvesim

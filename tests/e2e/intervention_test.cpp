@@ -1,0 +1,93 @@
+// End to end: learn from demonstration files, reproduce closed loop in the full simulation
+// (physics, sensors, EKF-SLAM, perception, hierarchical controller), grasp and turn the valve.
+// The acceptance thresholds of the task: the grasp within the gripper's tolerances, the valve
+// turned by task.turn_deg, the reproduction close to the demonstrations' mean.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "scenarios/scenario_io.hpp"
+#include "synthetic_demos.hpp"
+#include "test_support.hpp"
+
+namespace valvesim {
+namespace {
+
+using testing::ReadFile;
+using testing::TempDir;
+
+class InterventionTest : public ::testing::Test {
+ protected:
+  // Writes demonstrations for the scenario `json` (with its overrides) and a scenario that
+  // uses them; runs it; returns metrics.json.
+  Json RunWithDemos(const std::string& base_json, const std::string& name) {
+    LoadOptions load;
+    load.data_dir = testing::SourceDir();
+    const auto base = dir_.Write(name + "_base.json", base_json);
+    const Scenario s = LoadScenarioFile(base, load);
+    const auto files = testing::WriteSyntheticDemos(s, dir_.path());
+    Json j = Json::parse(base_json);
+    j["demonstrations"]["files"] = files;
+    const auto scenario = dir_.Write(name + ".json", j.dump());
+    RunOptions o;
+    o.scenario = scenario;
+    o.out_dir = dir_ / name;
+    o.progress = false;
+    std::ostringstream out;
+    exit_code_ = RunCommand(o, out);
+    return Json::parse(ReadFile(dir_ / name / "metrics.json"));
+  }
+
+  static void ExpectTurned(const Json& m, const Scenario& defaults, double max_rms_m = 0.03) {
+    EXPECT_EQ(m["outcome"], "turned") << m.dump(2);
+    EXPECT_TRUE(m["success"].get<bool>());
+    EXPECT_LE(m["grasp_position_error_m"].get<double>(), defaults.task.grasp_position_tolerance_m);
+    EXPECT_LE(m["grasp_orientation_error_deg"].get<double>(), defaults.task.grasp_angle_tolerance_deg);
+    EXPECT_NEAR(m["valve_turned_deg"].get<double>(), defaults.task.turn_deg, defaults.task.turn_tolerance_deg);
+    EXPECT_LT(m["rms_to_demo_mean_m"].get<double>(), max_rms_m);
+    EXPECT_LT(m["max_contact_impulse_Ns"].get<double>(), defaults.task.collision_impulse_Ns);
+  }
+
+  TempDir dir_;
+  int exit_code_ = -1;
+};
+
+TEST_F(InterventionTest, NominalWithTheDetectionModelTurnsTheValve) {
+  const Json m = RunWithDemos(R"({"camera": {"mode": "model"}, "sim": {"duration_s": 60}})", "nominal");
+  EXPECT_EQ(exit_code_, 0);
+  ExpectTurned(m, Scenario{});
+  EXPECT_EQ(m["perception"], "model");
+  EXPECT_LT(m["nav_position_rms_m"].get<double>(), 0.03);
+  EXPECT_GT(m["detection_rate"].get<double>(), 0.9);
+}
+
+TEST_F(InterventionTest, ThePapersTwoPushesAreOvercome) {
+  const Json m = RunWithDemos(R"({"camera": {"mode": "model"}, "sim": {"duration_s": 60},
+    "perturbations": [
+      {"type": "force", "start_s": 10.0, "duration_s": 2.0, "force_N": [0.0, 50.0, 0.0]},
+      {"type": "force", "start_s": 19.0, "duration_s": 1.5, "force_N": [-40.0, 0.0, 0.0]}]})",
+                              "perturbed");
+  ExpectTurned(m, Scenario{}, /*max_rms_m=*/0.06);  // the pushes show in the path, as in Fig. 14
+  EXPECT_GT(m["vehicle_excursion_m"].get<double>(), 0.02);
+}
+
+TEST_F(InterventionTest, RenderedCameraAndVisionTurnTheValve) {
+  const Json m = RunWithDemos(R"({"camera": {"mode": "render"}, "sim": {"duration_s": 60}})", "rendered");
+  ExpectTurned(m, Scenario{});
+  EXPECT_EQ(m["perception"], "render");
+  EXPECT_GT(m["detection_rate"].get<double>(), 0.5);
+  EXPECT_LT(m["nav_position_rms_m"].get<double>(), 0.03);
+}
+
+TEST_F(InterventionTest, WithoutACameraTheValveIsNeverFound) {
+  const Json m = RunWithDemos(R"({"camera": {"mode": "off"}, "sim": {"duration_s": 30},
+                                  "task": {"wait_for_valve_timeout_s": 5}})", "blind");
+  EXPECT_EQ(exit_code_, 1);
+  EXPECT_EQ(m["outcome"], "lost_valve");
+  EXPECT_FALSE(m["success"].get<bool>());
+  EXPECT_TRUE(m["detection_rate"].is_null());
+}
+
+}  // namespace
+}  // namespace valvesim
