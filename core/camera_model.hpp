@@ -19,8 +19,8 @@ struct CameraParams {
   double fy_px = 514.68;
   double cx_px = 320.0;
   double cy_px = 240.0;
-  Vec3 mount_position_B_m = Vec3(0.6, 0.0, 0.2);   // optical centre in B
-  double tilt_down_deg = 15.0;                    // optical axis below x_B
+  Vec3 mount_position_B_m = Vec3(0.55, 0.0, 0.15);  // optical centre in B
+  double tilt_down_deg = 5.0;   // optical axis below x_B: the whole panel in view at the hover
   double near_m = 0.05;
   double far_m = 30.0;
   double image_noise_std = 0.0;     // seeded Gaussian noise on 8-bit intensities

@@ -118,7 +118,8 @@ void Simulation::NavigationTick() {
   camera_ticked_ = false;
   const double t_s = static_cast<double>(step_ + 1) * scenario_.sim.physics_dt_s;
   const CameraTickResult r = navigator_.OnCamera(t_s, has_detection_ ? &detection_ : nullptr);
-  detected_ = r.update == UpdateResult::kAccepted || r.update == UpdateResult::kInitialized;
+  detected_ = r.update == UpdateResult::kAccepted || r.update == UpdateResult::kInitialized ||
+              r.update == UpdateResult::kReacquired;
   if (detected_) ++summary_.detections;
   if (has_detection_ && r.update == UpdateResult::kRejected) {
     Emit({t_s, "detection_rejected", {{"mahalanobis_sq", navigator_.ekf().last_mahalanobis_sq()}}});
