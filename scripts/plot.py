@@ -1,0 +1,129 @@
+#!/usr/bin/python3
+"""Plots of valvesim results (matplotlib, headless).
+
+  plot.py trajectory RUN_DIR [-o FILE]
+      The end-effector in the valve frame during the run (solid) with the demonstrations it
+      learned from (dashed), as in the paper's Figs. 9-12 and 14: the 3-D path, and x, y, z,
+      roll, pitch, yaw against time. Demonstrations come from the run's resolved scenario
+      (demonstrations.files) or, when the pilot recorded them, RUN_DIR/demos/.
+  plot.py sweep SWEEP_DIR --x KEY [--y success] [-o FILE]
+      A metric (default: the success rate) against a swept parameter, from summary.csv
+      (scripts/sweep.py aggregate), with one point per grid value.
+"""
+import argparse
+import csv
+import glob
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+AXES = ["x_VE_V_m", "y_VE_V_m", "z_VE_V_m", "roll_VE_rad", "pitch_VE_rad", "yaw_VE_rad"]
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = [line for line in f if not line.lstrip().startswith("#")]
+    return columns(csv.DictReader(rows))
+
+
+def columns(reader):
+    data = {}
+    for row in reader:
+        for k, v in row.items():
+            data.setdefault(k, []).append(float(v) if v not in ("", "nan") else math.nan)
+    return data
+
+
+def demo_files(run_dir):
+    with open(os.path.join(run_dir, "scenario.resolved.json")) as f:
+        files = json.load(f).get("demonstrations", {}).get("files", [])
+    return files or sorted(glob.glob(os.path.join(run_dir, "demos", "demo_*.csv")))
+
+
+def plot_trajectory(args):
+    run = read_csv(os.path.join(args.run_dir, "trajectory.csv"))
+    reach = [i for i, p in enumerate(run["task_phase"]) if p in (1.0, 2.0)]  # reach + grasp
+    if not reach:
+        raise SystemExit(f"{args.run_dir}: the run never reached for the valve")
+    t0 = run["t_s"][reach[0]]
+    demos = [read_csv(f) for f in demo_files(args.run_dir)]
+    fig = plt.figure(figsize=(12, 7))
+    ax3 = fig.add_subplot(1, 4, (1, 3), projection="3d")
+    for d in demos:
+        ax3.plot(d["x_VE_V_m"], d["y_VE_V_m"], d["z_VE_V_m"], "k--", lw=0.8)
+    ax3.plot([run["x_VE_V_m"][i] for i in reach], [run["y_VE_V_m"][i] for i in reach],
+             [run["z_VE_V_m"][i] for i in reach], "b-", lw=1.6, label="reproduction")
+    ax3.scatter([0], [0], [0], c="g", s=30, label="goal (grasp)")
+    ax3.set_xlabel("x_V [m]")
+    ax3.set_ylabel("y_V [m]")
+    ax3.set_zlabel("z_V [m]")
+    ax3.legend(loc="upper left")
+    ax3.set_title("E in the valve frame")
+    for k, name in enumerate(AXES):
+        ax = fig.add_subplot(6, 4, 4 * k + 4)
+        for d in demos:
+            t = [x - d["t_s"][0] for x in d["t_s"]]
+            ax.plot(t, d[name], "k--", lw=0.6)
+        ax.plot([run["t_s"][i] - t0 for i in reach], [run[name][i] for i in reach], "b-", lw=1.2)
+        ax.set_ylabel(name.replace("_VE", "").replace("_V", ""), fontsize=7)
+        ax.tick_params(labelsize=6)
+    fig.tight_layout()
+    out = args.out or os.path.join(args.run_dir, "trajectory.png")
+    fig.savefig(out, dpi=120)
+    print(out)
+
+
+def plot_sweep(args):
+    with open(os.path.join(args.sweep_dir, "summary.csv")) as f:
+        rows = [r for r in csv.DictReader(f) if r["finished"] == "True"]
+    if not rows:
+        raise SystemExit(f"{args.sweep_dir}: no finished episode in summary.csv")
+    if args.x not in rows[0]:
+        raise SystemExit(f"{args.sweep_dir}: no column {args.x!r} in summary.csv")
+    groups = {}
+    for r in rows:
+        groups.setdefault(float(r[args.x]), []).append(r)
+    xs = sorted(groups)
+    if args.y == "success":
+        ys = [100.0 * sum(r["success"] == "True" for r in groups[x]) / len(groups[x]) for x in xs]
+        label = "success rate [%]"
+    else:
+        ys = [sum(float(r[args.y]) for r in groups[x] if r[args.y]) / len(groups[x]) for x in xs]
+        label = f"mean {args.y}"
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(xs, ys, "o-")
+    ax.set_xlabel(args.x)
+    ax.set_ylabel(label)
+    ax.grid(True, alpha=0.3)
+    for x, y in zip(xs, ys):
+        ax.annotate(f"n={len(groups[x])}", (x, y), fontsize=7, textcoords="offset points", xytext=(3, 3))
+    fig.tight_layout()
+    out = args.out or os.path.join(args.sweep_dir, "sweep.png")
+    fig.savefig(out, dpi=120)
+    print(out)
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="command", required=True)
+    t = sub.add_parser("trajectory")
+    t.add_argument("run_dir")
+    t.add_argument("-o", "--out")
+    s = sub.add_parser("sweep")
+    s.add_argument("sweep_dir")
+    s.add_argument("--x", required=True)
+    s.add_argument("--y", default="success")
+    s.add_argument("-o", "--out")
+    args = p.parse_args(argv)
+    (plot_trajectory if args.command == "trajectory" else plot_sweep)(args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
