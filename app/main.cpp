@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/learn_command.hpp"
 #include "app/vision_commands.hpp"
 #include "scenarios/scenario_io.hpp"
 
@@ -66,6 +67,9 @@ int main(int argc, char** argv) {
   detect_cmd->add_option("--camera", detect_opts.camera_file, "Camera JSON (CameraParams fields)");
   detect_cmd->add_option("-o,--annotated", detect_opts.annotated_out, "Write the annotated image");
 
+  LearnOptions learn_opts;
+  auto* learn_cmd = AddLearnSubcommand(&app, &learn_opts);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -78,6 +82,7 @@ int main(int argc, char** argv) {
     if (*demos_cmd) return DemosCommand(demos, std::cout);
     if (*validate_cmd) return ValidateCommand(validate_files, validate_overrides, std::cout);
     if (*schema_cmd) return SchemaCommand(schema_out, std::cout);
+    if (*learn_cmd) return LearnCommand(learn_opts, std::cout);
     if (*template_cmd) return TemplateCommand(template_opts, std::cout);
     if (*render_cmd) return RenderCommand(render_opts, std::cout);
     if (*detect_cmd) return DetectCommand(detect_opts, std::cout);
