@@ -1,0 +1,71 @@
+// Once a run has started, a physics step allocates nothing on the heap (operator new is
+// counted; Bullet's own arrays keep their capacity after the first steps).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "core/arm_ik.hpp"
+#include "physics_test_support.hpp"
+#include "sim/world.hpp"
+
+namespace {
+std::atomic<bool> g_count_allocations{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // malloc/free pair by design
+void* operator new(std::size_t n) {
+  if (g_count_allocations) ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace valvesim {
+namespace {
+
+long AllocationsDuring(World* w, int steps) {
+  g_allocations = 0;
+  g_count_allocations = true;
+  for (int i = 0; i < steps; ++i) w->Step();
+  g_count_allocations = false;
+  return g_allocations;
+}
+
+TEST(HotPath, SteppingAllocatesNothing) {
+  Scenario s;  // at the valve, with a push and a Gauss-Markov current running
+  const Pose3 X_WB = NominalHoverX_WB(s.arm, s.panel, 1);
+  s.vehicle.initial_position_W_m = X_WB.translation();
+  s.vehicle.initial_rpy_deg = RpyFromRotation(X_WB.linear()) * (180.0 / kPi);
+  const ArmJoints q = NominalGraspJoints(0.0);
+  s.arm.slew.initial_rad = q[0];
+  s.arm.elevation.initial_rad = q[1];
+  s.arm.elbow.initial_rad = q[2];
+  s.arm.roll.initial_rad = q[3];
+  s.current.model = "gauss_markov";
+  s.current.stddev_m_s = Vec3(0.02, 0.02, 0.0);
+  for (ThrusterParams& t : s.vehicle.thrusters) t.noise_std_N = 0.5;
+  PushParams push;
+  push.start_s = 2.0;
+  push.duration_s = 30.0;
+  push.force_N = Vec3(0, 5, 0);
+  s.perturbations.push_back(push);
+  World w(s);
+  std::vector<Event> events;
+  events.reserve(64);
+  w.CloseGripper();
+  testing::RunFor(&w, 2.5, s.sim.physics_dt_s);  // grasped, push started (events allocate)
+  w.DrainEvents(&events);
+  ASSERT_EQ(w.gripper().phase, GripperPhase::kGrasped);
+  w.SetJointVelocityTargets(ArmJoints(0, 0, 0, 0.4));  // turning the valve
+  testing::RunFor(&w, 0.5, s.sim.physics_dt_s);
+  EXPECT_EQ(AllocationsDuring(&w, 2000), 0);
+}
+
+}  // namespace
+}  // namespace valvesim
