@@ -80,6 +80,11 @@ std::vector<ScenarioIssue> ValidateScenario(const Scenario& s) {
     }
     if (v.has_end_stops && !(v.min_angle_deg < v.max_angle_deg)) {
       c.Add(path + "/max_angle_deg", "must be > min_angle_deg when has_end_stops");
+    } else if (v.has_end_stops &&
+               (v.initial_angle_deg < v.min_angle_deg || v.initial_angle_deg > v.max_angle_deg)) {
+      c.Add(path + "/initial_angle_deg", "must lie within the end stops [" + Num(v.min_angle_deg) +
+                                             ", " + Num(v.max_angle_deg) + "] deg, got " +
+                                             Num(v.initial_angle_deg));
     }
     // The viscous friction is applied explicitly: keep viscous * dt / inertia well below 1.
     if (v.viscous_Nm_s_rad * dt > 0.5 * v.inertia_kgm2) {
