@@ -43,33 +43,35 @@ void ContactMonitor::Scan(btCollisionDispatcher* dispatcher, double t_s, std::ve
   stats_.last_step_max_impulse_Ns = 0.0;
   stats_.pairs_in_contact = 0;
   for (int a = 0; a < kNumRobotParts; ++a) {
-    for (int f = 0; f < num_fixed_; ++f) {
-      const auto k = static_cast<std::size_t>(Index(a, f));
-      const double j = step_impulse_Ns_[k];
-      if (j > 0.0) ++stats_.pairs_in_contact;
-      stats_.last_step_max_impulse_Ns = std::max(stats_.last_step_max_impulse_Ns, j);
-      if (j > threshold_Ns_) {
-        last_above_s_[k] = t_s;
-        if (!active_[k]) {
-          active_[k] = 1;
-          peak_Ns_[k] = j;
-          start_s_[k] = t_s;
-          ++stats_.events;
-          events->push_back({t_s, "contact",
-                             {{"part", BodyPartName(a)}, {"with", BodyPartName(kPanelPart + f)},
-                              {"impulse_Ns", j}}});
-        }
-        peak_Ns_[k] = std::max(peak_Ns_[k], j);
-      } else if (active_[k] && t_s - last_above_s_[k] >= kContactQuiet_s) {
-        active_[k] = 0;
-        events->push_back({t_s, "contact_end",
-                           {{"part", BodyPartName(a)}, {"with", BodyPartName(kPanelPart + f)},
-                            {"peak_impulse_Ns", peak_Ns_[k]},
-                            {"duration_s", last_above_s_[k] - start_s_[k]}}});
-      }
-    }
+    for (int f = 0; f < num_fixed_; ++f) UpdatePair(a, f, t_s, events);
   }
   stats_.max_impulse_Ns = std::max(stats_.max_impulse_Ns, stats_.last_step_max_impulse_Ns);
+}
+
+void ContactMonitor::UpdatePair(int a, int f, double t_s, std::vector<Event>* events) {
+  const auto k = static_cast<std::size_t>(Index(a, f));
+  const double j = step_impulse_Ns_[k];
+  if (j > 0.0) ++stats_.pairs_in_contact;
+  stats_.last_step_max_impulse_Ns = std::max(stats_.last_step_max_impulse_Ns, j);
+  if (j > threshold_Ns_) {
+    last_above_s_[k] = t_s;
+    if (!active_[k]) {
+      active_[k] = 1;
+      peak_Ns_[k] = j;
+      start_s_[k] = t_s;
+      ++stats_.events;
+      events->push_back({t_s, "contact",
+                         {{"part", BodyPartName(a)}, {"with", BodyPartName(kPanelPart + f)},
+                          {"impulse_Ns", j}}});
+    }
+    peak_Ns_[k] = std::max(peak_Ns_[k], j);
+  } else if (active_[k] && t_s - last_above_s_[k] >= kContactQuiet_s) {
+    active_[k] = 0;
+    events->push_back({t_s, "contact_end",
+                       {{"part", BodyPartName(a)}, {"with", BodyPartName(kPanelPart + f)},
+                        {"peak_impulse_Ns", peak_Ns_[k]},
+                        {"duration_s", last_above_s_[k] - start_s_[k]}}});
+  }
 }
 
 }  // namespace valvesim

@@ -30,6 +30,7 @@ class ContactMonitor {
 
  private:
   int Index(int robot_part, int fixed_slot) const { return robot_part * num_fixed_ + fixed_slot; }
+  void UpdatePair(int robot_part, int fixed_slot, double t_s, std::vector<Event>* events);
 
   double threshold_Ns_;
   int num_fixed_;  // panel + valves

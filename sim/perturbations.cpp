@@ -20,6 +20,7 @@ Perturbations::Perturbations(const Scenario& s)
   for (const PushParams& p : s.perturbations) {
     Push push;
     push.params = p;
+    push.body_frame = p.frame == "body";
     push.first = std::llround(p.start_s / dt_s_);
     if (p.type == "impulse") {
       push.end = push.first + 1;
@@ -31,10 +32,28 @@ Perturbations::Perturbations(const Scenario& s)
     pushes_.push_back(push);
   }
   current_step_index_ = std::llround(current_.step_time_s / dt_s_);
+  if (current_.model == "constant") model_ = CurrentModel::kConstant;
+  if (current_.model == "step") model_ = CurrentModel::kStep;
   if (current_.model == "gauss_markov") {
+    model_ = CurrentModel::kGaussMarkov;
     phi_ = std::exp(-dt_s_ / current_.time_constant_s);
     for (int i = 0; i < 3; ++i) gm_state_[i] = current_.velocity_W_m_s[i] + current_.stddev_m_s[i] * rng_.Normal();
   }
+}
+
+void Perturbations::StartEvent(std::size_t i, double t_s, std::vector<Event>* events) const {
+  const Push& p = pushes_[i];
+  Event e{t_s, "perturbation_start", {}};
+  e.data.emplace_back("index", static_cast<std::int64_t>(i));
+  e.data.emplace_back("kind", p.params.type);  // not "type": that key names the event
+  e.data.emplace_back("frame", p.params.frame);
+  if (p.params.type == "impulse") {
+    AddVector("impulse_Ns", p.params.impulse_Ns, &e);
+  } else {
+    AddVector("force_N", p.params.force_N, &e);
+    e.data.emplace_back("duration_s", static_cast<double>(p.end - p.first) * dt_s_);
+  }
+  events->push_back(std::move(e));
 }
 
 void Perturbations::Update(std::int64_t step, const Mat3& R_WB, std::vector<Event>* events) {
@@ -43,42 +62,29 @@ void Perturbations::Update(std::int64_t step, const Mat3& R_WB, std::vector<Even
   for (std::size_t i = 0; i < pushes_.size(); ++i) {
     const Push& p = pushes_[i];
     if (step == p.first) {
-      Event e{t, "perturbation_start", {}};
-      e.data.emplace_back("index", static_cast<std::int64_t>(i));
-      e.data.emplace_back("kind", p.params.type);  // not "type": that key names the event
-      e.data.emplace_back("frame", p.params.frame);
-      if (p.params.type == "impulse") {
-        AddVector("impulse_Ns", p.params.impulse_Ns, &e);
-      } else {
-        AddVector("force_N", p.params.force_N, &e);
-        e.data.emplace_back("duration_s", static_cast<double>(p.end - p.first) * dt_s_);
-      }
-      events->push_back(std::move(e));
+      StartEvent(i, t, events);
     } else if (step == p.end) {
       events->push_back({t, "perturbation_end", {{"index", static_cast<std::int64_t>(i)}}});
     }
-    if (step >= p.first && step < p.end) {
-      force_W_ += p.params.frame == "body" ? Vec3(R_WB * p.force) : p.force;
-    }
+    if (step >= p.first && step < p.end) force_W_ += p.body_frame ? Vec3(R_WB * p.force) : p.force;
   }
   UpdateCurrent(step, events);
 }
 
 void Perturbations::UpdateCurrent(std::int64_t step, std::vector<Event>* events) {
   const double t = static_cast<double>(step) * dt_s_;
-  const std::string& model = current_.model;
-  if (model == "none") {
+  if (model_ == CurrentModel::kNone) {
     current_W_.setZero();
     return;
   }
   if (step == 0) {
-    Event e{t, "current_start", {{"model", model}}};
+    Event e{t, "current_start", {{"model", current_.model}}};
     AddVector("velocity_W_m_s", current_.velocity_W_m_s, &e);
     events->push_back(std::move(e));
   }
-  if (model == "constant") {
+  if (model_ == CurrentModel::kConstant) {
     current_W_ = current_.velocity_W_m_s;
-  } else if (model == "step") {
+  } else if (model_ == CurrentModel::kStep) {
     if (step == current_step_index_ && step > 0) {
       Event e{t, "current_step", {}};
       AddVector("velocity_W_m_s", current_.step_velocity_W_m_s, &e);

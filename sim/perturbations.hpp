@@ -39,15 +39,19 @@ class Perturbations {
  private:
   struct Push {
     PushParams params;
+    bool body_frame = true;
     std::int64_t first = 0;  // first step it acts on
     std::int64_t end = 0;    // first step it no longer acts on
     Vec3 force = Vec3::Zero();  // N, in params.frame axes
   };
+  enum class CurrentModel { kNone, kConstant, kStep, kGaussMarkov };
+  void StartEvent(std::size_t i, double t_s, std::vector<Event>* events) const;
   void UpdateCurrent(std::int64_t step, std::vector<Event>* events);
 
   double dt_s_;
   std::vector<Push> pushes_;
   CurrentParams current_;
+  CurrentModel model_ = CurrentModel::kNone;
   std::int64_t current_step_index_ = 0;
   double phi_ = 0.0;
   Rng rng_;

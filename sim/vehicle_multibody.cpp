@@ -125,26 +125,24 @@ btCollisionShape* VehicleMultibody::Keep(std::unique_ptr<btCollisionShape> shape
   return shapes_.back().get();
 }
 
-void VehicleMultibody::BuildColliders(const Scenario& s) {
-  const VehicleParams& v = s.vehicle;
-  const double friction = s.contacts.friction;
-  const double restitution = s.contacts.restitution;
-  auto add = [&](int part, int link, btCollisionShape* shape) {
-    auto col = std::make_unique<PartCollider>(mb_.get(), link, part);
-    col->setCollisionShape(shape);
-    col->setFriction(friction);
-    col->setRestitution(restitution);
-    bw_->world.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
-                                  btBroadphaseProxy::AllFilter);
-    if (link < 0) {
-      mb_->setBaseCollider(col.get());
-    } else {
-      mb_->getLink(link).m_collider = col.get();
-    }
-    colliders_[static_cast<std::size_t>(part)] = std::move(col);
-  };
+void VehicleMultibody::AddCollider(int part, int link, btCollisionShape* shape, const ContactParams& c) {
+  auto col = std::make_unique<PartCollider>(mb_.get(), link, part);
+  col->setCollisionShape(shape);
+  col->setFriction(c.friction);
+  col->setRestitution(c.restitution);
+  bw_->world.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
+                                btBroadphaseProxy::AllFilter);
+  if (link < 0) {
+    mb_->setBaseCollider(col.get());
+  } else {
+    mb_->getLink(link).m_collider = col.get();
+  }
+  colliders_[static_cast<std::size_t>(part)] = std::move(col);
+}
 
+void VehicleMultibody::BuildColliders(const Scenario& s) {
   // Hull: three capsules along x_B, placed in the base frame Bt.
+  const VehicleParams& v = s.vehicle;
   auto* hull = static_cast<btCompoundShape*>(Keep(std::make_unique<btCompoundShape>()));
   const double cyl = std::max(0.0, v.hull_length_m - 2.0 * v.hull_radius_m);
   auto* capsule = Keep(std::make_unique<btCapsuleShapeX>(v.hull_radius_m, cyl));
@@ -154,7 +152,7 @@ void VehicleMultibody::BuildColliders(const Scenario& s) {
   for (const Vec3& c : hull_centres) {
     hull->addChildShape(ToBt(Pose3(X_BtB_ * MakePose(Mat3::Identity(), c))), capsule);  // B axes
   }
-  add(kVehiclePart, -1, hull);
+  AddCollider(kVehiclePart, -1, hull, s.contacts);
 
   // Arm links 0..2: a capsule along the segment to the next joint, in the CoM frame K_i.
   const ArmParams& arm = s.arm;
@@ -164,14 +162,16 @@ void VehicleMultibody::BuildColliders(const Scenario& s) {
     const double r = joints[static_cast<std::size_t>(i)]->link_radius_m;
     const Vec3& c = link_com_L_[static_cast<std::size_t>(i)];
     auto* compound = static_cast<btCompoundShape*>(Keep(std::make_unique<btCompoundShape>()));
-    btCollisionShape* seg =
-        Keep(std::make_unique<btCapsuleShapeX>(r, ends[i].norm()));
+    btCollisionShape* seg = Keep(std::make_unique<btCapsuleShapeX>(r, ends[i].norm()));
     compound->addChildShape(SegmentTransform(-c, ends[i] - c), seg);
-    add(kArmSlewPart + i, i, compound);
+    AddCollider(kArmSlewPart + i, i, compound, s.contacts);
   }
+  BuildWristCollider(s);
+}
 
-  // Wrist: palm + two jaws (children 0, 1, 2), placed by SetJawGap.
-  const GripperParams& g = arm.gripper;
+void VehicleMultibody::BuildWristCollider(const Scenario& s) {
+  // Palm + two jaws (children 0, 1, 2); SetJawGap places the jaws.
+  const GripperParams& g = s.arm.gripper;
   wrist_shape_ = static_cast<btCompoundShape*>(Keep(std::make_unique<btCompoundShape>()));
   auto* palm = Keep(std::make_unique<btBoxShape>(btVector3(
       g.jaw_width_m / 2, g.open_width_m / 2 + g.jaw_thickness_m, kPalmThickness_m / 2)));
@@ -185,7 +185,7 @@ void VehicleMultibody::BuildColliders(const Scenario& s) {
   wrist_shape_->addChildShape(Translation(palm_L3 - c3), palm);
   wrist_shape_->addChildShape(Translation(Vec3::Zero()), jaw);
   wrist_shape_->addChildShape(Translation(Vec3::Zero()), jaw);
-  add(kArmWristPart, 3, wrist_shape_);
+  AddCollider(kArmWristPart, 3, wrist_shape_, s.contacts);
   SetJawGap(g.open_width_m);
 }
 

@@ -69,6 +69,8 @@ class VehicleMultibody {
   void BuildBase(const Scenario& s);
   void BuildLinks(const ArmParams& arm);
   void BuildColliders(const Scenario& s);
+  void BuildWristCollider(const Scenario& s);
+  void AddCollider(int part, int link, btCollisionShape* shape, const ContactParams& c);
   btCollisionShape* Keep(std::unique_ptr<btCollisionShape> shape);
 
   BulletWorld* bw_;
