@@ -1,7 +1,16 @@
 #pragma once
 // Vehicle parameters: the Girona500 as modelled for UWSim in the PANDORA era (DESIGN.md,
 // "Reference numbers"). Body frame B: x forward, y starboard, z down, origin at the centre of
-// buoyancy. Immutable after load.
+// buoyancy. Immutable after load. How the simulation uses them (core/hydrodynamics.hpp):
+//   - buoyancy: net_buoyancy_N is buoyancy minus the *total* weight of vehicle and arm, so 0
+//     is neutral whatever the arm's links weigh; the hull's share acts at the B origin;
+//   - trim_for_arm moves G in x and y (ballast trim) so the vehicle floats level with the arm at
+//     its initial joint angles (the applied G is in World::centre_of_gravity_B() and the
+//     "vehicle_trim" event);
+//   - added mass: a point mass at the B origin plus isotropic added inertia, exact for equal
+//     added masses (the loader requires it); the inertial mass in surge, sway and heave is
+//     mass_kg + added_mass_kg + the arm links' masses;
+//   - damping acts on the velocity of the B origin relative to the water current.
 #include <string>
 #include <vector>
 
@@ -10,6 +19,8 @@
 
 namespace valvesim {
 
+/// One thruster. Command u in [-1, 1] -> steady thrust max_thrust_N * u |u| along
+/// direction_B at position_B_m, reached through a first-order lag (sim/thrusters.hpp).
 struct ThrusterParams {
   std::string name;
   Vec3 position_B_m = Vec3::Zero();  // thrust application point in B

@@ -19,6 +19,20 @@
 //   ApplyHydrodynamics()  thruster lag, buoyancy, weights, damping, pushes, valve friction
 //   StepPhysics()         jaws and grasp, the Bullet step, contacts (events)
 // Commands (thrusters, joint targets, gripper) hold until changed and act from the next step.
+//
+// Events (DrainEvents; data keys in brackets):
+//   vehicle_trim        t = 0, when trim_for_arm [cg_x_B_m, cg_y_B_m, cg_z_B_m]
+//   perturbation_start  [index, kind (force|impulse), frame, force_N_x.. or impulse_Ns_x..,
+//                        duration_s]; perturbation_end [index]
+//   current_start       t = 0 [model, velocity_W_m_s_x..]; current_step [velocity_W_m_s_x..]
+//   gripper_close, gripper_open [gap_m]
+//   grasp               [valve, position_error_m, angle_error_deg, approach_error_deg,
+//                        bar_error_deg, message, valve_angle_deg]
+//   grasp_failed        [same errors, failed (position|angle), position_tolerance_m,
+//                        angle_tolerance_deg, message]
+//   release             [valve, valve_angle_deg]
+//   contact             [part, with, impulse_Ns]; contact_end [part, with, peak_impulse_Ns,
+//                        duration_s]  (sim/contacts.hpp)
 // The model (the Scenario) is immutable and must outlive the World; the World holds all state.
 // Deterministic: the same scenario gives bit-identical states (no clock, seeded streams).
 #include <cstdint>
