@@ -26,8 +26,10 @@ struct CameraParams {
   double image_noise_std = 0.0;     // seeded Gaussian noise on 8-bit intensities
   double blur_sigma_px = 0.0;       // Gaussian blur (0 = none)
   // Noise of the "model" mode's detections (relative panel position and yaw).
-  double model_position_noise_m = 0.01;
-  double model_yaw_noise_deg = 1.0;
+  // Calibrated on the rendered pipeline, whose median errors are 2-3 mm and 0.5 deg between
+  // 0.7 and 2.5 m (tests/vision): 4 mm per axis keeps the model a little pessimistic.
+  double model_position_noise_m = 0.004;
+  double model_yaw_noise_deg = 0.5;
   // Underwater look of the rendered image. Light from a surface point reaches the camera
   // attenuated by exp(-attenuation_per_m d) and is replaced by water_rgb (backscatter/fog).
   Vec3 water_rgb = Vec3(0.05, 0.22, 0.26);   // linear 0..1, also the colour of open water

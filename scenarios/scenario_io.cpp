@@ -153,7 +153,8 @@ Scenario LoadScenarioJson(const Json& j, const std::string& source, const fs::pa
 Scenario LoadScenarioFile(const fs::path& file, const LoadOptions& options) {
   const std::string text = ReadTextFile(file);
   const Json j = ParseJson(text, file.string());
-  return LoadScenarioJson(j, file.string(), file.parent_path(), options);
+  // Relative paths in the file are relative to its folder, wherever the process runs.
+  return LoadScenarioJson(j, file.string(), fs::absolute(file).parent_path(), options);
 }
 
 Json ScenarioToJson(const Scenario& s) { return JsonWriter::Write(s); }

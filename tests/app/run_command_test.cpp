@@ -7,6 +7,7 @@
 
 #include "app/commands.hpp"
 #include "scenarios/scenario_io.hpp"
+#include "synthetic_demos.hpp"
 #include "test_support.hpp"
 
 namespace valvesim {
@@ -19,9 +20,19 @@ using testing::TempDir;
 const char* kShortScenario = R"({
   "name": "short", "seed": 3,
   "sim": {"duration_s": 2.0},
-  "camera": {"mode": "off"},
+  "camera": {"mode": "model"},
   "vehicle": {"net_buoyancy_N": 2.0, "initial_rpy_deg": [5, -3, 10]}
 })";
+
+// A two-second scenario learning from demonstration files written beside it.
+std::filesystem::path WriteShortScenario(const TempDir& dir) {
+  LoadOptions load;
+  load.data_dir = testing::SourceDir();
+  const Scenario s = LoadScenarioFile(dir.Write("short_base.json", kShortScenario), load);
+  Json j = Json::parse(kShortScenario);
+  j["demonstrations"]["files"] = testing::WriteSyntheticDemos(s, dir.path(), 2);
+  return dir.Write("short.json", j.dump());
+}
 
 int RunScenario(const std::filesystem::path& scenario, const std::filesystem::path& out,
         std::vector<std::string> overrides = {}) {
@@ -34,16 +45,19 @@ int RunScenario(const std::filesystem::path& scenario, const std::filesystem::pa
   return RunCommand(o, sink);
 }
 
-TEST(RunCommand, WritesTheFiveOutputs) {
+TEST(RunCommand, WritesEveryOutput) {
   TempDir dir;
-  const auto scenario = dir.Write("short.json", kShortScenario);
+  const auto scenario = WriteShortScenario(dir);
   RunScenario(scenario, dir / "out");
   for (const char* name : {"scenario.resolved.json", "metrics.json", "trajectory.csv",
-                           "events.jsonl", "timing.json"}) {
+                           "events.jsonl", "timing.json", "model.json"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(dir / "out" / name)) << name;
   }
   const std::string csv = ReadFile(dir / "out" / "trajectory.csv");
-  EXPECT_THAT(csv.substr(0, csv.find('\n')), HasSubstr("t_s,x_WB_m,y_WB_m,z_WB_m"));
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header.rfind("t_s,", 0), 0u) << header;
+  EXPECT_THAT(header, HasSubstr("x_WB_m,y_WB_m,z_WB_m"));
+  EXPECT_THAT(header, HasSubstr("x_VE_V_des_m"));
   const Json metrics = Json::parse(ReadFile(dir / "out" / "metrics.json"));
   for (const char* key : {"success", "outcome", "sim_time_s", "time_to_grasp_s",
                           "grasp_position_error_m", "grasp_orientation_error_deg",
@@ -61,10 +75,11 @@ TEST(RunCommand, WritesTheFiveOutputs) {
 
 TEST(RunCommand, TwoRunsAreByteIdenticalExceptTiming) {
   TempDir dir;
-  const auto scenario = dir.Write("short.json", kShortScenario);
+  const auto scenario = WriteShortScenario(dir);
   RunScenario(scenario, dir / "a");
   RunScenario(scenario, dir / "b");
-  for (const char* name : {"scenario.resolved.json", "metrics.json", "trajectory.csv", "events.jsonl"}) {
+  for (const char* name : {"scenario.resolved.json", "metrics.json", "trajectory.csv", "events.jsonl",
+                           "model.json"}) {
     const std::string a = ReadFile(dir / "a" / name);
     EXPECT_FALSE(a.empty()) << name;
     EXPECT_EQ(a, ReadFile(dir / "b" / name)) << name << " differs between two identical runs";
@@ -73,7 +88,7 @@ TEST(RunCommand, TwoRunsAreByteIdenticalExceptTiming) {
 
 TEST(RunCommand, TheSeedChangesTheResolvedScenarioAndIsRecorded) {
   TempDir dir;
-  const auto scenario = dir.Write("short.json", kShortScenario);
+  const auto scenario = WriteShortScenario(dir);
   RunOptions o;
   o.scenario = scenario;
   o.out_dir = dir / "s";
@@ -87,7 +102,7 @@ TEST(RunCommand, TheSeedChangesTheResolvedScenarioAndIsRecorded) {
 
 TEST(RunCommand, BadInputThrowsAndLeavesEarlierResultsUntouched) {
   TempDir dir;
-  const auto good = dir.Write("short.json", kShortScenario);
+  const auto good = WriteShortScenario(dir);
   RunScenario(good, dir / "out");
   const std::string before = ReadFile(dir / "out" / "trajectory.csv");
   const auto bad = dir.Write("bad.json", R"({"sim": {"duration_s": -1}})");
@@ -96,12 +111,12 @@ TEST(RunCommand, BadInputThrowsAndLeavesEarlierResultsUntouched) {
   EXPECT_EQ(ReadFile(dir / "out" / "trajectory.csv"), before);
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir / "out")) ++files;
-  EXPECT_EQ(files, 5u) << "a temporary was left behind";
+  EXPECT_EQ(files, 6u) << "a temporary was left behind";
 }
 
 TEST(RunCommand, ResolvedScenarioRunsToTheSameResult) {
   TempDir dir;
-  const auto scenario = dir.Write("short.json", kShortScenario);
+  const auto scenario = WriteShortScenario(dir);
   RunScenario(scenario, dir / "first");
   RunScenario(dir / "first" / "scenario.resolved.json", dir / "second");
   EXPECT_EQ(ReadFile(dir / "first" / "trajectory.csv"), ReadFile(dir / "second" / "trajectory.csv"));
