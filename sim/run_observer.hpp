@@ -28,6 +28,15 @@ class RunObserver {
   virtual void OnEvent(const Event& event) = 0;
 };
 
+enum class Stage : int;
+
+/// Told of every stage the loop runs, in order, before it runs (profilers, tests).
+class StageListener {
+ public:
+  virtual ~StageListener() = default;
+  virtual void OnStage(Stage stage, std::int64_t step) = 0;
+};
+
 /// A wall clock, injected by the app to measure per-stage cost for timing.json. The simulation
 /// never reads it for anything that affects results.
 class WallClock {

@@ -191,6 +191,7 @@ bool Simulation::Step() {
   for (int i = 0; i < kNumStages; ++i) {
     const Stage stage = static_cast<Stage>(i);
     if (!schedule_.Due(stage, step_)) continue;
+    if (hooks_.stage_listener) hooks_.stage_listener->OnStage(stage, step_);
     if (hooks_.clock) {
       const double t0 = hooks_.clock->Seconds();
       RunStage(stage);

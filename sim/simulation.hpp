@@ -50,6 +50,7 @@ struct SimulationHooks {
   // "render" needs one (the app passes the vision pipeline), else the constructor throws, except
   // in a passive episode, which then runs without a camera.
   Perception* perception = nullptr;
+  StageListener* stage_listener = nullptr;  // may be null
 };
 
 class Simulation {
