@@ -35,7 +35,7 @@ TEST(Cli, HelpAndVersion) {
   const Result v = Cli("--version");
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_THAT(v.output, HasSubstr("valvesim "));
-  for (const char* sub : {"run", "validate", "schema"}) {
+  for (const char* sub : {"run", "validate", "schema", "demos", "learn", "template", "render", "detect"}) {
     const Result h = Cli(std::string(sub) + " --help");
     EXPECT_EQ(h.exit_code, 0) << sub;
     EXPECT_THAT(h.output, HasSubstr("Usage")) << sub;
