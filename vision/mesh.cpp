@@ -72,9 +72,10 @@ void AppendCylinder(Mesh* mesh, const Pose3& X, double radius_m, double length_m
       const Vec3 p = X * Vec3(radius_m * std::cos(a), radius_m * std::sin(a), z);
       mesh->vertices.push_back({F3(p), F3(n), {0.5f, 0.5f}});
     }
-    for (int i = 0; i < segments; ++i) {
+    for (int i = 0; i < segments; ++i) {  // counter-clockwise seen from outside
       const auto s = static_cast<std::uint32_t>(i);
-      for (std::uint32_t j : {centre, centre + 1 + s, centre + 2 + s}) mesh->indices.push_back(j);
+      const std::uint32_t a = centre + 1 + s, b = centre + 2 + s;
+      for (std::uint32_t j : {centre, z > 0.0 ? a : b, z > 0.0 ? b : a}) mesh->indices.push_back(j);
     }
   }
 }
@@ -92,7 +93,8 @@ void AppendRectangleZ(Mesh* mesh, double x0, double y0, double x1, double y1, do
   V(x1, y0, fu, 0.0f);
   V(x1, y1, fu, fv);
   V(x0, y1, 0.0f, fv);
-  for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) mesh->indices.push_back(base + i);
+  // Counter-clockwise seen from -z (the side the normal points to).
+  for (std::uint32_t i : {0u, 2u, 1u, 0u, 3u, 2u}) mesh->indices.push_back(base + i);
 }
 
 }  // namespace valvesim

@@ -17,7 +17,7 @@ struct MeshVertex {
 
 struct Mesh {
   std::vector<MeshVertex> vertices;
-  std::vector<std::uint32_t> indices;  // triangles
+  std::vector<std::uint32_t> indices;  // triangles, counter-clockwise seen from outside
 };
 
 /// Box of `size_m` (x, y, z extents) centred at X_MBox's origin, axes along X_MBox's.

@@ -4,6 +4,7 @@
 #include <GL/osmesa.h>
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -154,6 +155,25 @@ cv::Mat ReadTexture(const std::string& file) {
   return img;
 }
 
+// Front to back for the usual views (arm and jaws, valves, face, panel body, hull, seabed), so
+// that llvmpipe's early depth test skips shading most hidden fragments.
+int DrawRank(const SceneObject& o) {
+  switch (o.anchor) {
+    case Anchor::kArmLink:
+    case Anchor::kJaw:
+      return 0;
+    case Anchor::kValve:
+      return 1;
+    case Anchor::kPanel:
+      return o.material == Material::kPanelTexture ? 2 : 3;
+    case Anchor::kBody:
+      return 4;
+    case Anchor::kWorld:
+      return 5;
+  }
+  return 6;
+}
+
 void SetMatrix(GLint loc, const Eigen::Matrix4f& m) { glUniformMatrix4fv(loc, 1, GL_FALSE, m.data()); }
 
 }  // namespace
@@ -165,6 +185,7 @@ struct Renderer::Impl {
   Program textured;
   std::vector<SceneObject> objects;
   std::vector<GpuMesh> meshes;
+  std::vector<std::size_t> draw_order;  // indices into objects, nearest first
   GLuint panel_texture = 0;
   GLuint seabed_texture = 0;
   Eigen::Matrix4f proj;
@@ -177,6 +198,10 @@ struct Renderer::Impl {
     textured = MakeProgram(kTexturedMain);
     objects = BuildSceneObjects(s);
     for (const SceneObject& o : objects) meshes.push_back(Upload(o.mesh));
+    for (std::size_t i = 0; i < objects.size(); ++i) draw_order.push_back(i);
+    std::stable_sort(draw_order.begin(), draw_order.end(), [&](std::size_t a, std::size_t b) {
+      return DrawRank(objects[a]) < DrawRank(objects[b]);
+    });
     panel_texture = UploadTexture(panel_bgr, false);
     seabed_texture = UploadTexture(GenerateSeabedTexture(512), true);
     proj = GlProjection(s.camera) * GlView(Pose3::Identity());
@@ -204,28 +229,29 @@ struct Renderer::Impl {
     glViewport(0, 0, scenario.camera.width_px, scenario.camera.height_px);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
+    glEnable(GL_CULL_FACE);  // closed meshes: their back faces are hidden anyway
     glClearColor(float(w.x()), float(w.y()), float(w.z()), 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     // One program per material kind (a uniform branch around texture() makes llvmpipe
-    // sample every pixel).
-    for (const Program* p : {&plain, &textured}) {
-      SetCommon(*p, X_WC);
-      for (std::size_t i = 0; i < objects.size(); ++i) {
-        const SceneObject& o = objects[i];
-        if ((o.material == Material::kPlain) != (p == &plain)) continue;
-        SetMatrix(p->X_CM, GlModel(X_CW * ObjectPose_W(o, poses, kJawThickness_m)));
-        glUniform2f(p->uv_scale, float(o.uv_scale.x()), float(o.uv_scale.y()));
-        if (p == &plain) {
-          glUniform3f(p->colour, float(o.rgb.x()), float(o.rgb.y()), float(o.rgb.z()));
-        } else {
-          glActiveTexture(GL_TEXTURE0);
-          glBindTexture(GL_TEXTURE_2D,
-                        o.material == Material::kPanelTexture ? panel_texture : seabed_texture);
-          glUniform1i(p->texture, 0);
-        }
-        glBindVertexArray(meshes[i].vao);
-        glDrawElements(GL_TRIANGLES, meshes[i].count, GL_UNSIGNED_INT, nullptr);
+    // sample every pixel), switched only where the front-to-back order changes material.
+    const Program* current = nullptr;
+    for (const std::size_t i : draw_order) {
+      const SceneObject& o = objects[i];
+      const Program* p = o.material == Material::kPlain ? &plain : &textured;
+      if (p != current) SetCommon(*p, X_WC);
+      current = p;
+      SetMatrix(p->X_CM, GlModel(X_CW * ObjectPose_W(o, poses, kJawThickness_m)));
+      glUniform2f(p->uv_scale, float(o.uv_scale.x()), float(o.uv_scale.y()));
+      if (p == &plain) {
+        glUniform3f(p->colour, float(o.rgb.x()), float(o.rgb.y()), float(o.rgb.z()));
+      } else {
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D,
+                      o.material == Material::kPanelTexture ? panel_texture : seabed_texture);
+        glUniform1i(p->texture, 0);
       }
+      glBindVertexArray(meshes[i].vao);
+      glDrawElements(GL_TRIANGLES, meshes[i].count, GL_UNSIGNED_INT, nullptr);
     }
     glBindVertexArray(0);
     glFinish();
