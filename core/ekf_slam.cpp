@@ -415,24 +415,50 @@ ValveEstimate ComposeValveEstimate(const LandmarkEstimate& panel_estimate, const
 
 ValveAngleTracker::ValveAngleTracker(const PanelParams& panel, const NavigationParams& nav)
     : measured_var_(Square(DegToRad(nav.valve_angle_std_deg))),
-      initial_var_(Square(DegToRad(nav.initial_valve_angle_std_deg))) {
+      drift_var_per_s_(Square(DegToRad(nav.valve_angle_drift_deg_per_sqrt_s))),
+      gate_sigma_(nav.valve_angle_gate_sigma),
+      reset_after_(nav.valve_angle_reset_after) {
   for (const ValveParams& v : panel.valves) angle_rad_.push_back(DegToRad(v.initial_angle_deg));
-  measured_.assign(angle_rad_.size(), 0);
+  const std::size_t n = angle_rad_.size();
+  var_rad2_.assign(n, Square(DegToRad(nav.initial_valve_angle_std_deg)));
+  t_s_.assign(n, 0.0);
+  measured_.assign(n, 0);
+  rejected_in_row_.assign(n, 0);
+  last_rejected_rad_.assign(n, 0.0);
+  rejected_total_.assign(n, 0);
 }
 
-void ValveAngleTracker::Update(const PanelDetection& detection) {
+void ValveAngleTracker::Update(double t_s, const PanelDetection& detection) {
   const std::size_t n = std::min(angle_rad_.size(), detection.valve_angle_rad.size());
   for (std::size_t k = 0; k < n; ++k) {
     if (!detection.valve_angle_rad[k]) continue;
-    // The measurement is modulo pi: take the representative nearest the previous angle.
-    const double diff = *detection.valve_angle_rad[k] - angle_rad_[k];
-    angle_rad_[k] += diff - kPi * std::round(diff / kPi);
+    // The measurement is modulo pi: take the representative nearest the estimate.
+    const double raw = *detection.valve_angle_rad[k] - angle_rad_[k];
+    const double innovation = raw - kPi * std::round(raw / kPi);
+    const double z = angle_rad_[k] + innovation;
+    const double prior_var = var_rad2_[k] + drift_var_per_s_ * std::max(0.0, t_s - t_s_[k]);
+    const double s = prior_var + measured_var_;
+    if (Square(innovation) > Square(gate_sigma_) * s) {
+      // An outlier, unless the outliers keep agreeing with one another.
+      const double d = z - last_rejected_rad_[k];
+      const bool agrees = rejected_in_row_[k] > 0 &&
+                          Square(d - kPi * std::round(d / kPi)) <=
+                              Square(gate_sigma_) * 2.0 * measured_var_;
+      rejected_in_row_[k] = agrees ? rejected_in_row_[k] + 1 : 1;
+      last_rejected_rad_[k] = z;
+      ++rejected_total_[k];
+      if (rejected_in_row_[k] < reset_after_) continue;
+      angle_rad_[k] = z;
+      var_rad2_[k] = measured_var_;
+    } else {
+      const double gain = prior_var / s;
+      angle_rad_[k] += gain * innovation;
+      var_rad2_[k] = (1.0 - gain) * prior_var;
+    }
+    rejected_in_row_[k] = 0;
+    t_s_[k] = t_s;
     measured_[k] = 1;
   }
-}
-
-double ValveAngleTracker::variance_rad2(int k) const {
-  return measured(k) ? measured_var_ : initial_var_;
 }
 
 // ---- Detection events ------------------------------------------------------------------------
@@ -511,7 +537,7 @@ CameraTickResult Navigator::OnCamera(double t_s, const PanelDetection* detection
   const bool accepted = result.update == UpdateResult::kAccepted ||
                         result.update == UpdateResult::kInitialized ||
                         result.update == UpdateResult::kReacquired;
-  if (accepted) valve_angles_.Update(*detection);
+  if (accepted) valve_angles_.Update(t_s, *detection);
   result.transition = tracker_.OnCameraTick(accepted);
   return result;
 }

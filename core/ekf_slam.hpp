@@ -194,24 +194,45 @@ struct ValveEstimate {
 ValveEstimate ComposeValveEstimate(const LandmarkEstimate& panel_estimate, const PanelParams& panel,
                                    int k, double angle_rad, double angle_var_rad2);
 
-/// Last known handle angle of each valve: the scenario's initial one until a detection measures
-/// it, then the latest measurement, unwrapped modulo pi (a T-bar is symmetric) next to the
-/// previous value so a turning valve is followed continuously.
+/// Handle angle of each valve, filtered: a scalar Kalman filter per valve, from the scenario's
+/// initial angle (variance initial_valve_angle_std_deg^2), a random walk of
+/// valve_angle_drift_deg_s between measurements (a valve being turned is followed), measurements
+/// of variance valve_angle_std_deg^2 unwrapped modulo pi (a T-bar is symmetric) next to the
+/// estimate. A measurement whose innovation exceeds valve_angle_gate_sigma standard deviations is
+/// an outlier (a jaw or a link taken for the bar, a stem edge) and is dropped; only
+/// valve_angle_reset_after such measurements in a row, agreeing with one another, re-initialise
+/// the estimate on the latest of them (the valve really is elsewhere).
 class ValveAngleTracker {
  public:
   ValveAngleTracker(const PanelParams& panel, const NavigationParams& nav);
-  /// Takes the measured angles of an accepted detection (extra entries are ignored).
-  void Update(const PanelDetection& detection);
+  /// Takes the measured angles of an accepted detection made at t_s (extra entries are
+  /// ignored). Times must not decrease.
+  void Update(double t_s, const PanelDetection& detection);
   int size() const { return static_cast<int>(angle_rad_.size()); }
-  double angle_rad(int k) const { return angle_rad_.at(static_cast<std::size_t>(k)); }
-  double variance_rad2(int k) const;
-  bool measured(int k) const { return measured_.at(static_cast<std::size_t>(k)) != 0; }
+  double angle_rad(int k) const { return at(angle_rad_, k); }
+  /// Variance of angle_rad(k) as of the last update, rad^2.
+  double variance_rad2(int k) const { return at(var_rad2_, k); }
+  bool measured(int k) const { return at(measured_, k) != 0; }
+  /// Measurements of valve k dropped as outliers so far.
+  int rejected(int k) const { return at(rejected_total_, k); }
 
  private:
+  template <class T>
+  static T at(const std::vector<T>& v, int k) {
+    return v.at(static_cast<std::size_t>(k));
+  }
+
   std::vector<double> angle_rad_;
+  std::vector<double> var_rad2_;
+  std::vector<double> t_s_;              // of the last update, per valve
   std::vector<char> measured_;
+  std::vector<int> rejected_in_row_;
+  std::vector<double> last_rejected_rad_;
+  std::vector<int> rejected_total_;
   double measured_var_ = 0.0;
-  double initial_var_ = 0.0;
+  double drift_var_per_s_ = 0.0;
+  double gate_sigma_ = 3.0;
+  int reset_after_ = 5;
 };
 
 // ---- Detection events ------------------------------------------------------------------------

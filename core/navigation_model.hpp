@@ -33,6 +33,9 @@ struct NavigationParams {
   // the scenario's initial angles before any measurement.
   double valve_angle_std_deg = 2.0;
   double initial_valve_angle_std_deg = 5.0;
+  double valve_angle_drift_deg_per_sqrt_s = 2.0;  // random walk of a handle between measurements
+  double valve_angle_gate_sigma = 3.0;   // innovations beyond this many std are outliers
+  int valve_angle_reset_after = 5;       // ... unless this many agree in a row
   // Camera ticks without an accepted detection before the panel counts as lost.
   int lost_after_missed_ticks = 5;
 
@@ -83,6 +86,17 @@ struct NavigationParams {
              {.doc = "std of the scenario's initial handle angles before a measurement, deg",
               .min = 0.0,
               .exclusive_min = true});
+    a->Visit("valve_angle_drift_deg_per_sqrt_s", &valve_angle_drift_deg_per_sqrt_s,
+             {.doc = "random-walk std of a handle angle between measurements, deg/sqrt(s)",
+              .min = 0.0});
+    a->Visit("valve_angle_gate_sigma", &valve_angle_gate_sigma,
+             {.doc = "a measured handle angle farther than this many innovation std from the "
+                     "estimate is dropped as an outlier",
+              .min = 1.0});
+    a->Visit("valve_angle_reset_after", &valve_angle_reset_after,
+             {.doc = "outliers in a row, agreeing with one another, that re-initialise the "
+                     "handle angle on them",
+              .min = 1});
     a->Visit(
         "lost_after_missed_ticks", &lost_after_missed_ticks,
         {.doc = "camera ticks without an accepted detection before the panel is lost", .min = 1});

@@ -24,6 +24,7 @@ class TempDir {
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
+    if (std::getenv("VALVESIM_KEEP_TEST_DIRS") != nullptr) return;  // to inspect a failure
     std::error_code ignored;
     std::filesystem::remove_all(path_, ignored);
   }

@@ -441,24 +441,63 @@ TEST(Valves, ComposeMatchesPanelGeometryAndFiniteDifferenceCovariance) {
   EXPECT_THROW(ComposeValveEstimate(L, panel, 4, 0.0, 0.0), std::out_of_range);
 }
 
-TEST(Valves, AngleTrackerUnwrapsModuloPiAndKeepsTheLastValue) {
+TEST(Valves, AngleTrackerUnwrapsModuloPiAndFiltersTheMeasurements) {
   PanelParams panel;
   panel.valves[1].initial_angle_deg = 170.0;
   NavigationParams nav;
+  nav.valve_angle_drift_deg_per_sqrt_s = 0.0;
   ValveAngleTracker t(panel, nav);
   EXPECT_NEAR(t.angle_rad(1), DegToRad(170.0), 1e-12);
   EXPECT_FALSE(t.measured(1));
-  EXPECT_NEAR(t.variance_rad2(1), std::pow(DegToRad(nav.initial_valve_angle_std_deg), 2), 1e-15);
+  const double v0 = std::pow(DegToRad(nav.initial_valve_angle_std_deg), 2);
+  const double r = std::pow(DegToRad(nav.valve_angle_std_deg), 2);
+  EXPECT_NEAR(t.variance_rad2(1), v0, 1e-15);
   PanelDetection d;
   d.valve_angle_rad = {std::nullopt, DegToRad(5.0), std::nullopt};
-  t.Update(d);  // 5 deg is 185 deg modulo 180: nearest to 170
-  EXPECT_NEAR(t.angle_rad(1), DegToRad(185.0), 1e-12);
+  t.Update(0.1, d);  // 5 deg is 185 deg modulo 180: nearest to 170; the Kalman blend of both
+  const double gain = v0 / (v0 + r);
+  EXPECT_NEAR(t.angle_rad(1), DegToRad(170.0 + gain * 15.0), 1e-12);
+  EXPECT_NEAR(t.variance_rad2(1), (1.0 - gain) * v0, 1e-15);
   EXPECT_TRUE(t.measured(1));
   EXPECT_FALSE(t.measured(0));
-  EXPECT_NEAR(t.variance_rad2(1), std::pow(DegToRad(nav.valve_angle_std_deg), 2), 1e-15);
+  const double before = t.angle_rad(1);
   d.valve_angle_rad = {std::nullopt, std::nullopt};
-  t.Update(d);  // nothing measured: the last value stays
-  EXPECT_NEAR(t.angle_rad(1), DegToRad(185.0), 1e-12);
+  t.Update(0.2, d);  // nothing measured: the estimate stays
+  EXPECT_EQ(t.angle_rad(1), before);
+  // Many measurements around 184 deg: the estimate converges there, its variance as r / n.
+  for (int i = 0; i < 50; ++i) {
+    d.valve_angle_rad = {std::nullopt, DegToRad(4.0 + (i % 2 ? 1.0 : -1.0))};
+    t.Update(0.3 + 0.1 * i, d);
+  }
+  EXPECT_NEAR(RadToDeg(t.angle_rad(1)), 184.0, 0.2);
+  EXPECT_LT(t.variance_rad2(1), r / 40.0);
+}
+
+TEST(Valves, AngleTrackerDropsAnOutlierButFollowsAValveThatReallyMoved) {
+  PanelParams panel;
+  NavigationParams nav;
+  ValveAngleTracker t(panel, nav);
+  PanelDetection d;
+  double t_s = 0.0;
+  auto measure = [&](double deg) {
+    d.valve_angle_rad = {DegToRad(deg)};
+    t.Update(t_s += 0.1, d);
+  };
+  for (int i = 0; i < 20; ++i) measure(i % 2 ? 0.5 : -0.5);
+  EXPECT_NEAR(RadToDeg(t.angle_rad(0)), 0.0, 0.3);
+  measure(-13.6);  // a jaw taken for the bar
+  EXPECT_NEAR(RadToDeg(t.angle_rad(0)), 0.0, 0.3);
+  EXPECT_EQ(t.rejected(0), 1);
+  measure(0.2);
+  // Outliers that disagree with one another never re-initialise it.
+  for (int i = 0; i < 3 * nav.valve_angle_reset_after; ++i) measure(i % 2 ? 20.0 : -25.0);
+  EXPECT_NEAR(RadToDeg(t.angle_rad(0)), 0.0, 0.3);
+  // The valve was turned to 40 deg: after valve_angle_reset_after agreeing outliers, followed.
+  for (int i = 0; i < nav.valve_angle_reset_after - 1; ++i) measure(40.0);
+  EXPECT_NEAR(RadToDeg(t.angle_rad(0)), 0.0, 0.3);
+  measure(40.0);
+  EXPECT_NEAR(RadToDeg(t.angle_rad(0)), 40.0, 1e-9);
+  EXPECT_NEAR(t.variance_rad2(0), std::pow(DegToRad(nav.valve_angle_std_deg), 2), 1e-15);
 }
 
 TEST(DetectionTracker, ReportsFirstDetectionLossAndRecovery) {
@@ -501,11 +540,14 @@ TEST(Navigator, ValveEstimateExistsOnlyAfterTheFirstDetectionAndSurvivesOcclusio
   ASSERT_TRUE(v.has_value());
   const double std_after_detection = nav.estimate().p_WB_std_m.x();
   EXPECT_TRUE(v->angle_measured);
-  EXPECT_NEAR(v->angle_rad, 0.25, 1e-12);
+  ValveAngleTracker angles(s.panel, s.navigation);  // the blend of prior and measurement
+  angles.Update(0.1, d);
+  EXPECT_NEAR(v->angle_rad, angles.angle_rad(1), 1e-12);
+  EXPECT_GT(v->angle_rad, 0.2);
   PanelParams truth = s.panel;
   truth.position_W_m = f.p_WP;
   truth.heading_deg = RadToDeg(f.heading);
-  EXPECT_LE((v->X_WV.translation() - (truth.X_WP() * truth.X_PV(1, 0.25)).translation()).norm(),
+  EXPECT_LE((v->X_WV.translation() - (truth.X_WP() * truth.X_PV(1, angles.angle_rad(1))).translation()).norm(),
             1e-6);
   // Occluded for a while: the estimate stays, its uncertainty grows with the vehicle's.
   for (int i = 2; i < 30; ++i) nav.OnCamera(0.1 * i, nullptr);
