@@ -105,10 +105,12 @@ struct PilotParams {
   double correction_gain_min = 0.8;  // move-and-wait corrections undershoot a little
   double correction_gain_max = 1.0;
   double settle_speed_m_s = 0.002;      // the pilot waits for the image to be this still...
-  double settle_rate_deg_s = 0.3;       // ... and this
+  double settle_rate_deg_s = 1.0;       // ... and this
   double pregrasp_tolerance_m = 0.005;  // good enough at the pre-grasp to start aligning
-  double align_tolerance_deg = 1.0;     // good enough to insert / to stop
-  double position_tolerance_m = 0.003;  // good enough at the grasp
+  // Good enough: well inside the gripper's tolerances, and no tighter than the arm on a
+  // floating vehicle can hold (its passive roll and pitch sway the approach by 1-2 deg).
+  double align_tolerance_deg = 2.5;     // good enough to insert / to stop
+  double position_tolerance_m = 0.004;  // good enough at the grasp
   double dwell_s = 1.0;                 // held within tolerance that long: done
   double timeout_s = 150.0;             // gives up (not done successfully)
 

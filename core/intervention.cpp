@@ -159,7 +159,7 @@ void Intervention::ReachByDmp(const InterventionInputs& in, const Pose3& X_WV, d
 
 void Intervention::ReachByPilot(const InterventionInputs& in, const Pose3& X_WV) {
   const Mat3 R_BV = in.X_WB.linear().transpose() * X_WV.linear();
-  const JoystickIncrement increment = pilot_->Step(in.t_s, cmd_.X_VE, R_BV);
+  const JoystickIncrement increment = pilot_->Step(in.t_s, in.X_VE_seen.value_or(cmd_.X_VE), R_BV);
   teleop_->ApplyJoystick(increment, in.X_WB);
   StepController(in, teleop_->Request(in.X_WB, in.X_WB * X_BE(arm_, in.q)));
   const Vec3 reference = recording_.rpy_VE_rad.empty() ? Vec3::Zero() : recording_.rpy_VE_rad.back();

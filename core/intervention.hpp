@@ -50,6 +50,11 @@ struct InterventionInputs {
   ArmJoints q = ArmJoints::Zero();       // joint encoders, rad
   GripperState gripper = GripperState::kOpen;
   std::string grasp_failure;             // why the last close did not hold (kClosedEmpty)
+  // What the pilot sees on the video, when the panel is in the picture: the gripper against
+  // the valve as they are (a person judges the two together on one image, not through the
+  // navigation chain; the pilot adds its own delay and errors). Empty: the pilot works from
+  // the estimate, as the robot does.
+  std::optional<Pose3> X_VE_seen;
 };
 
 enum class GripperCommand { kNone, kClose, kOpen };

@@ -139,6 +139,7 @@ void Simulation::ControlTick() {
   const GripperStatus& gripper = world_.gripper();
   in.gripper = ToGripperState(gripper.phase);
   if (gripper.has_check && !gripper.last_check.ok) in.grasp_failure = gripper.last_check.message;
+  if (detected_) in.X_VE_seen = world_.X_WV(scenario_.task.valve_index).inverse() * world_.X_WE();
 
   const InterventionCommand& cmd = intervention_->Tick(in, control_dt_s_);
   last_command_ = &cmd;

@@ -125,7 +125,7 @@ void ExpectGoodDemonstrations(const std::vector<Recording>& demos) {
     }
   }
   EXPECT_LT(worst_p, 0.01);
-  EXPECT_LT(worst_deg, 2.0);
+  EXPECT_LT(worst_deg, PilotParams{}.align_tolerance_deg + 0.5);  // its tolerance, plus lag
   EXPECT_GE(min_mid, 0.03);
   // Never closer to the panel than the grasp: E's depth along z_V stays <= 0 (1 mm slack for
   // the arm's joint-speed lag while the vehicle moves).
