@@ -41,19 +41,26 @@ LoadOptions MakeLoadOptions(const std::vector<std::string>& overrides,
   return o;
 }
 
+// Fixed-point with `digits` decimals ("-" when absent), for the one-screen summary.
+std::string Fixed(const std::optional<double>& v, int digits, double scale = 1.0) {
+  if (!v) return "-";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, *v * scale);
+  return buffer;
+}
+
 void PrintSummary(const RunSummary& s, const TimingReport& t, const fs::path& dir,
                   std::ostream& out) {
-  auto opt = [](const std::optional<double>& v) { return v ? FormatDouble(*v) : std::string("-"); };
   out << "valvesim: " << (s.success ? "SUCCESS" : "FAILED") << " (" << s.outcome << ": "
       << s.reason << ")\n"
-      << "  sim time          " << FormatDouble(s.sim_time_s) << " s in "
-      << FormatDouble(std::round(t.wall_s * 1000.0) / 1000.0) << " s wall (loop real-time factor "
-      << FormatDouble(std::round(t.sim_s / std::max(t.loop_s, 1e-9) * 10.0) / 10.0) << ")\n"
-      << "  time to grasp     " << opt(s.time_to_grasp_s) << " s\n"
-      << "  grasp error       " << opt(s.grasp_position_error_m) << " m, "
-      << opt(s.grasp_orientation_error_deg) << " deg\n"
-      << "  valve turned      " << opt(s.valve_turned_deg) << " deg\n"
-      << "  vehicle excursion " << opt(s.vehicle_excursion_m) << " m\n"
+      << "  sim time          " << Fixed(s.sim_time_s, 3) << " s in " << Fixed(t.wall_s, 2)
+      << " s wall (loop real-time factor " << Fixed(t.sim_s / std::max(t.loop_s, 1e-9), 1)
+      << ")\n"
+      << "  time to grasp     " << Fixed(s.time_to_grasp_s, 2) << " s\n"
+      << "  grasp error       " << Fixed(s.grasp_position_error_m, 1, 1000.0) << " mm, "
+      << Fixed(s.grasp_orientation_error_deg, 2) << " deg\n"
+      << "  valve turned      " << Fixed(s.valve_turned_deg, 1) << " deg\n"
+      << "  vehicle excursion " << Fixed(s.vehicle_excursion_m, 3) << " m\n"
       << "  outputs in        " << dir.string() << "\n";
 }
 
