@@ -42,3 +42,9 @@ set_tests_properties(scenarios.shipped_scenarios_match_schema PROPERTIES LABELS 
 # The sweep planner (scripts/sweep.py).
 add_test(NAME scripts.sweep_plan COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_plan_test.py)
 set_tests_properties(scripts.sweep_plan PROPERTIES LABELS scripts)
+
+# A sweep run in parallel gives the same bytes as run one at a time (drives the real executable).
+add_test(NAME scripts.sweep_run_parallel_equals_sequential
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_run_test.py
+                 $<TARGET_FILE:valvesim>)
+set_tests_properties(scripts.sweep_run_parallel_equals_sequential PROPERTIES LABELS scripts)
