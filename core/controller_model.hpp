@@ -109,7 +109,7 @@ struct PilotParams {
   double pregrasp_tolerance_m = 0.005;  // good enough at the pre-grasp to start aligning
   // Good enough: well inside the gripper's tolerances, and no tighter than the arm on a
   // floating vehicle can hold (its passive roll and pitch sway the approach by 1-2 deg).
-  double align_tolerance_deg = 2.5;     // good enough to insert / to stop
+  double align_tolerance_deg = 2.0;     // good enough to insert / to stop
   double position_tolerance_m = 0.004;  // good enough at the grasp
   double dwell_s = 1.0;                 // held within tolerance that long: done
   double timeout_s = 150.0;             // gives up (not done successfully)

@@ -36,7 +36,7 @@ TEST(PilotDemonstrations, ThePilotGraspsTheValveByTeleoperationAndEachDemonstrat
     ASSERT_TRUE(m.success);
     // The gripper's test at the pilot's grasp, well inside its tolerances.
     EXPECT_LE(*m.grasp_position_error_m, 0.006);
-    EXPECT_LE(*m.grasp_orientation_error_deg, 4.0);
+    EXPECT_LE(*m.grasp_orientation_error_deg, 3.0);
     EXPECT_LT(*m.max_contact_impulse_Ns, 1.0) << "the pilot bumped the panel";
     // A person's pace: neither instantaneous nor the pilot's timeout.
     EXPECT_GT(m.sim_time_s, 15.0);
@@ -47,15 +47,18 @@ TEST(PilotDemonstrations, ThePilotGraspsTheValveByTeleoperationAndEachDemonstrat
     EXPECT_GT(demo.p_VE_V_m.front().norm(), 0.15);
     EXPECT_LT(demo.p_VE_V_m.back().norm(), 0.012);
   }
-  // Two people never move alike: the paths differ between start and goal (Fig. 10's spread).
+  // Two people never move alike: half way there (the first sample at half the start's distance
+  // from the grasp point), the paths are apart (Fig. 10's spread).
+  const auto halfway = [](const Demonstration& d) {
+    const double half_m = d.p_VE_V_m.front().norm() / 2.0;
+    for (const Vec3& p : d.p_VE_V_m) {
+      if (p.norm() <= half_m) return p;
+    }
+    return d.p_VE_V_m.back();
+  };
   const Demonstration& a = demos[0].demonstration;
   const Demonstration& b = demos[1].demonstration;
-  double spread_m = 0.0;
-  for (int i = 1; i < 20; ++i) {
-    const auto at = [i](const Demonstration& d) { return d.p_VE_V_m[d.size() * i / 20]; };
-    spread_m = std::max(spread_m, (at(a) - at(b)).norm());
-  }
-  EXPECT_GT(spread_m, 0.01);
+  EXPECT_GT((halfway(a) - halfway(b)).norm(), 0.03);
   EXPECT_NE(a.duration_s(), b.duration_s());
 }
 

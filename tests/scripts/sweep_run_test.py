@@ -39,7 +39,7 @@ class SweepRunTest(unittest.TestCase):
                 "base": os.path.join(ROOT, "scenarios", "perturbed.json"),
                 "seeds": {"start": 1, "count": 2},
                 "grid": {"perturbations/0/force_N/1": [0, 120]},
-                "set": {"camera/mode": "model", "sim/duration_s": 50},
+                "set": {"camera/mode": "model"},
             }, f)
 
     def tearDown(self):
