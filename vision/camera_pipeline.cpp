@@ -2,6 +2,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace valvesim {
@@ -28,7 +30,8 @@ VisionPipeline::VisionPipeline(const CameraParams& camera, const PanelParams& pa
 
 std::optional<PanelDetection> VisionPipeline::Analyze(const cv::Mat& image,
                                                       const std::optional<Pose3>& prior_X_CP,
-                                                      StageTimer* timer) {
+                                                      StageTimer* timer,
+                                                      const std::vector<Occluder>& occluders) {
   if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
     throw std::invalid_argument("VisionPipeline: expected an 8-bit BGR or grey image");
   }
@@ -40,10 +43,34 @@ std::optional<PanelDetection> VisionPipeline::Analyze(const cv::Mat& image,
   if (timer) timer->Lap(VisionStage::kNoise);
   std::optional<PanelDetection> d = detector_.Detect(gray_, prior_X_CP, timer);
   if (d) {
-    valves_.Estimate(gray_, d->X_CP, &d->valve_angle_rad);
+    valves_.Estimate(gray_, d->X_CP, &d->valve_angle_rad, occluders);
   }
   if (timer) timer->Lap(VisionStage::kValves);
   return d;
+}
+
+std::vector<Occluder> ArmOccluders(const ArmParams& arm, const CameraParams& camera,
+                                   const ArmJoints& q) {
+  // Spheres every 2 cm from the elbow joint to the tip of the jaws, wide enough for the
+  // thickest link and for the open jaws with a margin.
+  constexpr double kStep_m = 0.02;
+  const double radius_m =
+      std::max({arm.elevation.link_radius_m, arm.elbow.link_radius_m, arm.roll.link_radius_m,
+                arm.gripper.open_width_m / 2.0 + arm.gripper.jaw_length_m / 2.0}) +
+      0.01;
+  const Pose3 X_CA = camera.X_BC().inverse() * X_BA(arm);
+  const std::array<Pose3, 5> X_AL = ArmLinkPoses_A(arm, q);
+  std::vector<Vec3> chain = {X_AL[1].translation(), X_AL[2].translation(), X_AL[3].translation(),
+                             X_AL[4].translation(),
+                             X_AL[4] * Vec3(0.0, 0.0, 0.5 * arm.gripper.jaw_length_m)};
+  std::vector<Occluder> out;
+  for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
+    const Vec3 a = X_CA * chain[i];
+    const Vec3 b = X_CA * chain[i + 1];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kStep_m)));
+    for (int j = 0; j <= n; ++j) out.push_back({a + (b - a) * (static_cast<double>(j) / n), radius_m});
+  }
+  return out;
 }
 
 CameraPipeline::CameraPipeline(const Scenario& scenario)
@@ -52,7 +79,9 @@ CameraPipeline::CameraPipeline(const Scenario& scenario)
 CameraPipeline::CameraPipeline(const Scenario& scenario, const cv::Mat& template_bgr)
     : renderer_(scenario, template_bgr),
       noise_(scenario.camera, scenario.seed),
-      vision_(scenario.camera, scenario.panel, scenario.vision, template_bgr) {}
+      vision_(scenario.camera, scenario.panel, scenario.vision, template_bgr),
+      arm_(scenario.arm),
+      camera_(scenario.camera) {}
 
 std::optional<PanelDetection> CameraPipeline::Process(const SceneState& scene,
                                                       const std::optional<Pose3>& prior_X_CP) {
@@ -60,7 +89,8 @@ std::optional<PanelDetection> CameraPipeline::Process(const SceneState& scene,
   renderer_.Render(scene).copyTo(frame_);
   timer.Lap(VisionStage::kRender);
   noise_.Apply(&frame_);
-  std::optional<PanelDetection> d = vision_.Analyze(frame_, prior_X_CP, &timer);
+  occluders_ = ArmOccluders(arm_, camera_, scene.q_arm);
+  std::optional<PanelDetection> d = vision_.Analyze(frame_, prior_X_CP, &timer, occluders_);
   ++timings_.frames;
   return d;
 }

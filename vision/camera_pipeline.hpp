@@ -13,6 +13,7 @@
 
 #include "core/detection.hpp"
 #include "core/scenario.hpp"
+#include "core/arm_kinematics.hpp"
 #include "core/scene.hpp"
 #include "vision/image_noise.hpp"
 #include "vision/panel_detector.hpp"
@@ -32,9 +33,12 @@ class VisionPipeline {
   /// `image`: BGR or grey, camera.width_px x camera.height_px (throws std::invalid_argument
   /// otherwise). `prior_X_CP`: predicted panel pose for tracking (e.g. the EKF's), or nullopt.
   /// Returns the detection with valve_angle_rad filled, or nullopt if the panel is not seen.
+  /// `occluders`: the robot's own parts in front of the camera (ArmOccluders), whose valves are
+  /// left unknown.
   std::optional<PanelDetection> Analyze(const cv::Mat& image,
                                         const std::optional<Pose3>& prior_X_CP,
-                                        StageTimer* timer = nullptr);
+                                        StageTimer* timer = nullptr,
+                                        const std::vector<Occluder>& occluders = {});
 
   const PanelDetector& detector() const { return detector_; }
   const ValveAngleEstimator& valves() const { return valves_; }
@@ -45,6 +49,11 @@ class VisionPipeline {
   ValveAngleEstimator valves_;
   cv::Mat gray_;
 };
+
+/// The arm's links and jaws in the camera frame, as spheres along the chain from the elbow to
+/// the jaws, from the joint angles alone (the encoders): what a robot's self-filter masks.
+std::vector<Occluder> ArmOccluders(const ArmParams& arm, const CameraParams& camera,
+                                   const ArmJoints& q);
 
 class CameraPipeline {
  public:
@@ -73,6 +82,9 @@ class CameraPipeline {
   SecondsClock clock_;
   VisionTimings timings_;
   cv::Mat frame_;
+  ArmParams arm_;        // for ArmOccluders
+  CameraParams camera_;  // ... (the mount)
+  std::vector<Occluder> occluders_;
 };
 
 }  // namespace valvesim

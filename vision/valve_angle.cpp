@@ -54,11 +54,35 @@ ValveAngleEstimator::ValveAngleEstimator(const CameraParams& camera, const Panel
     : camera_(camera), panel_(panel), vision_(vision) {}
 
 void ValveAngleEstimator::Estimate(const cv::Mat& gray, const Pose3& X_CP,
-                                   std::vector<std::optional<double>>* angles) {
+                                   std::vector<std::optional<double>>* angles,
+                                   const std::vector<Occluder>& occluders) {
   angles->assign(panel_.valves.size(), std::nullopt);
   for (int k = 0; k < static_cast<int>(panel_.valves.size()); ++k) {
+    if (Occluded(X_CP, k, occluders)) continue;
     (*angles)[static_cast<std::size_t>(k)] = EstimateOne(gray, X_CP, k);
   }
+}
+
+bool ValveAngleEstimator::Occluded(const Pose3& X_CP, int k,
+                                   const std::vector<Occluder>& occluders) const {
+  if (occluders.empty()) return false;
+  const cv::Rect roi = SearchRegion(X_CP, k);
+  if (roi.empty()) return false;
+  const Eigen::Vector2d c = panel_.valves[static_cast<std::size_t>(k)].position_P_m;
+  const double valve_depth_m = (X_CP * Vec3(c.x(), c.y(), -panel_.stem_length_m)).z();
+  const Mat3 K = camera_.K();
+  for (const Occluder& o : occluders) {
+    const double z = o.p_C_m.z();
+    if (z <= 1e-3 || z - o.radius_m >= valve_depth_m) continue;  // behind the camera or the valve
+    const double u = K(0, 0) * o.p_C_m.x() / z + K(0, 2);
+    const double v = K(1, 1) * o.p_C_m.y() / z + K(1, 2);
+    const double r_px = K(0, 0) * o.radius_m / z;
+    // Disc against rectangle: the distance from the centre to the rectangle.
+    const double du = std::max({roi.x - u, 0.0, u - (roi.x + roi.width)});
+    const double dv = std::max({roi.y - v, 0.0, v - (roi.y + roi.height)});
+    if (du * du + dv * dv <= r_px * r_px) return true;
+  }
+  return false;
 }
 
 cv::Rect ValveAngleEstimator::SearchRegion(const Pose3& X_CP, int k) const {

@@ -13,7 +13,9 @@
 // z_P, accepted only if the segments agree and a bar is really there (its contrast against
 // the sides along that line, searched over +-6 deg and sideways offsets, >= 12 grey levels).
 // Unknown (nullopt) when the region leaves the image, the bar is too small in the image,
-// nothing passes, the segments disagree, or there is no contrast.
+// nothing passes, the segments disagree, or there is no contrast, or when a part of the robot
+// itself (an Occluder, known from the joint encoders) covers the region: the jaws in front of a
+// handle make bars of their own, consistent enough to fool any filter downstream.
 #include <optional>
 #include <vector>
 
@@ -25,16 +27,27 @@
 
 namespace valvesim {
 
+/// A part of the robot in front of the camera, as a sphere in the camera frame C.
+struct Occluder {
+  Vec3 p_C_m = Vec3::Zero();
+  double radius_m = 0.0;
+};
+
 class ValveAngleEstimator {
  public:
   ValveAngleEstimator(const CameraParams& camera, const PanelParams& panel,
                       const VisionParams& vision);
 
-  /// `gray` 8UC1 of the camera's size; fills one entry per panel valve.
-  void Estimate(const cv::Mat& gray, const Pose3& X_CP, std::vector<std::optional<double>>* angles);
+  /// `gray` 8UC1 of the camera's size; fills one entry per panel valve. A valve whose search
+  /// region an occluder in front of it covers (even partly) is unknown.
+  void Estimate(const cv::Mat& gray, const Pose3& X_CP, std::vector<std::optional<double>>* angles,
+                const std::vector<Occluder>& occluders = {});
 
   /// One valve; nullopt if unknown.
   std::optional<double> EstimateOne(const cv::Mat& gray, const Pose3& X_CP, int k);
+
+  /// Whether an occluder nearer than valve k covers part of its search region.
+  bool Occluded(const Pose3& X_CP, int k, const std::vector<Occluder>& occluders) const;
 
   /// Image region searched for valve k (empty if it leaves the image).
   cv::Rect SearchRegion(const Pose3& X_CP, int k) const;

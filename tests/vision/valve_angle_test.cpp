@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "vision/camera_pipeline.hpp"
 #include "vision/renderer.hpp"
 #include "vision/vision_test_support.hpp"
 
@@ -104,6 +105,51 @@ TEST_F(ValveAngleTest, PerspectiveIsUndone) {
     EXPECT_LT(RadToDeg(HalfTurnDistance(*a, kPi / 4)), 3.0);
   }
   EXPECT_GE(known, 2);
+}
+
+TEST_F(ValveAngleTest, AValveBehindTheRobotsOwnPartsIsUnknownTheOthersStayMeasured) {
+  const Scenario& s = *scenario_;
+  ValveAngleEstimator est(s.camera, s.panel, s.vision);
+  // Straight in front of the panel, 1.2 m away.
+  const Pose3 X_WC = s.panel.X_WP() * MakePose(Mat3::Identity(), Vec3(0.0, 0.0, -1.2));
+  const std::vector<double> angles(s.panel.valves.size(), 0.3);
+  const Pose3 X_CP = X_WC.inverse() * s.panel.X_WP();
+  const cv::Mat gray = Gray(SceneForCamera(s, X_WC, angles));
+  std::vector<std::optional<double>> free, masked;
+  est.Estimate(gray, X_CP, &free);
+  ASSERT_TRUE(free[1].has_value());
+  // A jaw-sized sphere 20 cm in front of valve 1's cross-bar.
+  const Eigen::Vector2d c = s.panel.valves[1].position_P_m;
+  const Vec3 p_CV = X_CP * Vec3(c.x(), c.y(), -s.panel.stem_length_m);
+  const Occluder jaw{p_CV - 0.2 * p_CV.normalized(), 0.03};
+  est.Estimate(gray, X_CP, &masked, {jaw});
+  EXPECT_FALSE(masked[1].has_value());
+  for (std::size_t k = 0; k < masked.size(); ++k) {
+    if (k != 1) EXPECT_EQ(masked[k], free[k]) << "valve " << k;
+  }
+  // Behind the panel, or to the side of every valve, it hides nothing.
+  EXPECT_FALSE(est.Occluded(X_CP, 1, {{p_CV + 0.2 * p_CV.normalized(), 0.03}}));
+  EXPECT_FALSE(est.Occluded(X_CP, 1, {{p_CV + Vec3(0.0, -0.5, -0.2), 0.03}}));
+  EXPECT_TRUE(est.Occluded(X_CP, 1, {jaw}));
+}
+
+TEST(ArmOccluders, FollowTheArmFromTheElbowToTheJawsInTheCameraFrame) {
+  const Scenario s;
+  const ArmJoints q(0.1, 1.1, 0.4, 0.2);
+  const std::vector<Occluder> o = ArmOccluders(s.arm, s.camera, q);
+  ASSERT_GT(o.size(), 10u);
+  const Pose3 X_CB = s.camera.X_BC().inverse();
+  const Vec3 p_CE = X_CB * X_BE(s.arm, q).translation();
+  double nearest_m = 1e9;
+  for (const Occluder& k : o) {
+    nearest_m = std::min(nearest_m, (k.p_C_m - p_CE).norm());
+    EXPECT_GE(k.radius_m, s.arm.gripper.open_width_m / 2.0);
+  }
+  EXPECT_LT(nearest_m, 1e-9);  // the tool point itself is covered
+  // Consecutive spheres overlap: no gap a bar could be seen through.
+  for (std::size_t i = 1; i < o.size(); ++i) {
+    EXPECT_LT((o[i].p_C_m - o[i - 1].p_C_m).norm(), o[i].radius_m);
+  }
 }
 
 TEST_F(ValveAngleTest, UnknownWhenTheValveIsOutOfViewOrAbsent) {
