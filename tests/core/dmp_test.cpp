@@ -11,21 +11,7 @@
 #include "core/scenario.hpp"
 #include "dmp_synthetic_demos.hpp"
 
-// Counts heap allocations while `g_count_allocations` is set, to check the hot path. (GCC
-// flags free() of memory from a replaced operator new as mismatched; here both sides are ours.)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_count_allocations) ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"  // the hot paths allocate nothing
 
 namespace valvesim {
 namespace {
