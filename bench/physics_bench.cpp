@@ -19,14 +19,7 @@ Scenario OpenWater(int iterations) {
 Scenario AtValve(int iterations) {
   Scenario s;
   s.sim.solver_iterations = iterations;
-  const Pose3 X_WB = NominalHoverX_WB(s.arm, s.panel, 1);
-  s.vehicle.initial_position_W_m = X_WB.translation();
-  s.vehicle.initial_rpy_deg = RpyFromRotation(X_WB.linear()) * (180.0 / kPi);
-  const ArmJoints q = NominalGraspJoints(0.0);
-  s.arm.slew.initial_rad = q[0];
-  s.arm.elevation.initial_rad = q[1];
-  s.arm.elbow.initial_rad = q[2];
-  s.arm.roll.initial_rad = q[3];
+  StartAtNominalGrasp(&s, 1);
   return s;
 }
 

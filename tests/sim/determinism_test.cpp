@@ -15,14 +15,7 @@ namespace {
 // A demanding scenario: at the valve, both pushes, a Gauss-Markov current, thruster noise.
 Scenario Demanding() {
   Scenario s;
-  const Pose3 X_WB = NominalHoverX_WB(s.arm, s.panel, 1);
-  s.vehicle.initial_position_W_m = X_WB.translation();
-  s.vehicle.initial_rpy_deg = RpyFromRotation(X_WB.linear()) * (180.0 / kPi);
-  const ArmJoints q = NominalGraspJoints(0.0);
-  s.arm.slew.initial_rad = q[0];
-  s.arm.elevation.initial_rad = q[1];
-  s.arm.elbow.initial_rad = q[2];
-  s.arm.roll.initial_rad = q[3];
+  StartAtNominalGrasp(&s, 1);
   for (ThrusterParams& t : s.vehicle.thrusters) t.noise_std_N = 1.0;
   s.current.model = "gauss_markov";
   s.current.stddev_m_s = Vec3(0.02, 0.02, 0.01);

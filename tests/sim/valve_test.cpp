@@ -69,14 +69,7 @@ TEST(Valve, EndStopsLimitTheTravel) {
 // that configuration plus `roll_offset_rad`.
 Scenario AtValve(double roll_offset_rad) {
   Scenario s;
-  const Pose3 X_WB = NominalHoverX_WB(s.arm, s.panel, 1);
-  s.vehicle.initial_position_W_m = X_WB.translation();
-  s.vehicle.initial_rpy_deg = RpyFromRotation(X_WB.linear()) * (180.0 / kPi);
-  const ArmJoints q = NominalGraspJoints(DegToRad(s.panel.valves[1].initial_angle_deg));
-  s.arm.slew.initial_rad = q[0];
-  s.arm.elevation.initial_rad = q[1];
-  s.arm.elbow.initial_rad = q[2];
-  s.arm.roll.initial_rad = q[3] + roll_offset_rad;
+  StartAtNominalGrasp(&s, 1, DegToRad(s.panel.valves[1].initial_angle_deg), roll_offset_rad);
   return s;
 }
 
