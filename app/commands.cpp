@@ -51,11 +51,10 @@ std::string Fixed(const std::optional<double>& v, int digits, double scale = 1.0
 
 void PrintSummary(const RunSummary& s, const TimingReport& t, const fs::path& dir,
                   std::ostream& out) {
-  out << "valvesim: " << (s.success ? "SUCCESS" : "FAILED") << " (" << s.outcome << ": "
-      << s.reason << ")\n"
-      << "  sim time          " << Fixed(s.sim_time_s, 3) << " s in " << Fixed(t.wall_s, 2)
-      << " s wall (loop real-time factor " << Fixed(t.sim_s / std::max(t.loop_s, 1e-9), 1)
+  out << "valvesim: " << (s.success ? "SUCCESS" : "FAILED") << " (" << s.outcome << ": " << s.reason
       << ")\n"
+      << "  sim time          " << Fixed(s.sim_time_s, 3) << " s in " << Fixed(t.wall_s, 2)
+      << " s wall (loop real-time factor " << Fixed(t.sim_s / std::max(t.loop_s, 1e-9), 1) << ")\n"
       << "  time to grasp     " << Fixed(s.time_to_grasp_s, 2) << " s\n"
       << "  grasp error       " << Fixed(s.grasp_position_error_m, 1, 1000.0) << " mm, "
       << Fixed(s.grasp_orientation_error_deg, 2) << " deg\n"
@@ -103,7 +102,8 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   const double t_start = clock.Seconds();
   const fs::path file =
       options.scenario.empty() ? DataDir() / "scenarios" / "nominal.json" : options.scenario;
-  const Scenario scenario = LoadScenarioFile(file, MakeLoadOptions(options.overrides, options.seed));
+  const Scenario scenario =
+      LoadScenarioFile(file, MakeLoadOptions(options.overrides, options.seed));
 
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
@@ -124,7 +124,8 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
                  {.observer = &recorder, .clock = &clock, .perception = perception.get()});
   const double t_loop = clock.Seconds();
   const bool show_progress = options.progress && ::isatty(STDERR_FILENO);
-  const std::int64_t report_every = std::max<std::int64_t>(1, std::llround(1.0 / scenario.sim.physics_dt_s));
+  const std::int64_t report_every =
+      std::max<std::int64_t>(1, std::llround(1.0 / scenario.sim.physics_dt_s));
   while (sim.Step()) {
     if (show_progress && sim.step_index() % report_every == 0) {
       std::fprintf(stderr, "\r  t = %6.1f / %.1f s", sim.time_s(), scenario.sim.duration_s);
@@ -146,12 +147,14 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   metrics["demonstrations"] = source.demonstrations;
   metrics["demonstration_source"] = source.kind;
   Json timing_json = TimingToJson(timing);
-  timing_json["vision_stages"] = VisionTimingJson(dynamic_cast<const RenderedPerception*>(perception.get()));
+  timing_json["vision_stages"] =
+      VisionTimingJson(dynamic_cast<const RenderedPerception*>(perception.get()));
 
   // Publish: streams first, then the small files; each one atomically.
   recorder.Commit();
   WriteModelOutputs(options.out_dir, model, source);
-  WriteFileAtomic(options.out_dir / "scenario.resolved.json", ScenarioToJson(scenario).dump(2) + "\n");
+  WriteFileAtomic(options.out_dir / "scenario.resolved.json",
+                  ScenarioToJson(scenario).dump(2) + "\n");
   WriteFileAtomic(options.out_dir / "metrics.json", metrics.dump(2) + "\n");
   WriteFileAtomic(options.out_dir / "timing.json", timing_json.dump(2) + "\n");
   PrintSummary(summary, timing, options.out_dir, out);
@@ -161,13 +164,15 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
 int DemosCommand(const DemosOptions& options, std::ostream& out) {
   const Scenario scenario =
       LoadScenarioFile(options.scenario, MakeLoadOptions(options.overrides, options.seed));
-  if (options.count < 1) throw UsageError("-n must be at least 1, got " + std::to_string(options.count));
+  if (options.count < 1)
+    throw UsageError("-n must be at least 1, got " + std::to_string(options.count));
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec || !fs::is_directory(options.out_dir)) {
     throw UsageError("cannot create the output folder " + options.out_dir.string());
   }
-  const std::vector<DemoRecord> records = RecordDemonstrations(scenario, options.count, out, options.traces ? options.out_dir : fs::path());
+  const std::vector<DemoRecord> records = RecordDemonstrations(
+      scenario, options.count, out, options.traces ? options.out_dir : fs::path());
   Json report = Json::array();
   bool all_ok = true;
   for (std::size_t k = 0; k < records.size(); ++k) {
@@ -182,7 +187,8 @@ int DemosCommand(const DemosOptions& options, std::ostream& out) {
     report.push_back(entry);
   }
   WriteFileAtomic(options.out_dir / "demos.json", report.dump(2) + "\n");
-  out << "valvesim: " << records.size() << " demonstrations in " << options.out_dir.string() << "\n";
+  out << "valvesim: " << records.size() << " demonstrations in " << options.out_dir.string()
+      << "\n";
   return all_ok ? kExitSuccess : kExitTaskFailed;
 }
 

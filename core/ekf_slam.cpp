@@ -441,9 +441,8 @@ void ValveAngleTracker::Update(double t_s, const PanelDetection& detection) {
     if (Square(innovation) > Square(gate_sigma_) * s) {
       // An outlier, unless the outliers keep agreeing with one another.
       const double d = z - last_rejected_rad_[k];
-      const bool agrees = rejected_in_row_[k] > 0 &&
-                          Square(d - kPi * std::round(d / kPi)) <=
-                              Square(gate_sigma_) * 2.0 * measured_var_;
+      const bool agrees = rejected_in_row_[k] > 0 && Square(d - kPi * std::round(d / kPi)) <=
+                                                         Square(gate_sigma_) * 2.0 * measured_var_;
       rejected_in_row_[k] = agrees ? rejected_in_row_[k] + 1 : 1;
       last_rejected_rad_[k] = z;
       ++rejected_total_[k];

@@ -224,7 +224,7 @@ class ValveAngleTracker {
 
   std::vector<double> angle_rad_;
   std::vector<double> var_rad2_;
-  std::vector<double> t_s_;              // of the last update, per valve
+  std::vector<double> t_s_;  // of the last update, per valve
   std::vector<char> measured_;
   std::vector<int> rejected_in_row_;
   std::vector<double> last_rejected_rad_;

@@ -7,18 +7,27 @@
 namespace valvesim {
 const char* TaskPhaseName(TaskPhase phase) {
   switch (phase) {
-    case TaskPhase::kWaitForValve: return "wait_for_valve";
-    case TaskPhase::kReach: return "reach";
-    case TaskPhase::kGrasp: return "grasp";
-    case TaskPhase::kTurn: return "turn";
-    case TaskPhase::kRelease: return "release";
-    case TaskPhase::kDone: return "done";
-    case TaskPhase::kFailed: return "failed";
+    case TaskPhase::kWaitForValve:
+      return "wait_for_valve";
+    case TaskPhase::kReach:
+      return "reach";
+    case TaskPhase::kGrasp:
+      return "grasp";
+    case TaskPhase::kTurn:
+      return "turn";
+    case TaskPhase::kRelease:
+      return "release";
+    case TaskPhase::kDone:
+      return "done";
+    case TaskPhase::kFailed:
+      return "failed";
   }
   return "?";
 }
 
-Pose3 PoseFromVec6(const Vec6& x) { return MakePose(RotationFromRpy(Vec3(x.tail<3>())), x.head<3>()); }
+Pose3 PoseFromVec6(const Vec6& x) {
+  return MakePose(RotationFromRpy(Vec3(x.tail<3>())), x.head<3>());
+}
 
 Vec6 Vec6FromPose(const Pose3& X_VE, const Vec3& rpy_reference_rad) {
   Vec6 x;
@@ -47,13 +56,14 @@ Intervention::Intervention(const Scenario& scenario, const DmpModel& model)
 Intervention::Intervention(const Scenario& scenario, int demo_index)
     : Intervention(scenario, Mode::kDemonstrate) {
   pilot_.emplace(scenario.pilot, scenario.seed, demo_index);
-  const std::size_t ticks = static_cast<std::size_t>(
-      std::ceil(scenario.sim.duration_s * scenario.sim.control_rate_hz)) + 1;
+  const std::size_t ticks =
+      static_cast<std::size_t>(std::ceil(scenario.sim.duration_s * scenario.sim.control_rate_hz)) +
+      1;
   recording_.t_s.reserve(ticks);
   recording_.p_VE_V_m.reserve(ticks);
   recording_.rpy_VE_rad.reserve(ticks);
-  recording_.source = "pilot " + std::to_string(demo_index) + " (seed " +
-                      std::to_string(scenario.seed) + ")";
+  recording_.source =
+      "pilot " + std::to_string(demo_index) + " (seed " + std::to_string(scenario.seed) + ")";
 }
 
 void Intervention::Enter(TaskPhase phase, double t_s) {
@@ -76,7 +86,9 @@ const InterventionCommand& Intervention::Tick(const InterventionInputs& in, doub
   cmd_.gripper = GripperCommand::kNone;
   if (in.X_WV) cmd_.X_VE = in.X_WV->inverse() * in.X_WB * X_BE(arm_, in.q);
   switch (cmd_.phase) {
-    case TaskPhase::kWaitForValve: WaitForValve(in); break;
+    case TaskPhase::kWaitForValve:
+      WaitForValve(in);
+      break;
     case TaskPhase::kReach:
       if (in.X_WV) {
         Reach(in, *in.X_WV, dt_s);
@@ -84,11 +96,19 @@ const InterventionCommand& Intervention::Tick(const InterventionInputs& in, doub
         Hold(in);
       }
       break;
-    case TaskPhase::kGrasp: Grasp(in); break;
-    case TaskPhase::kTurn: Turn(in, dt_s); break;
-    case TaskPhase::kRelease: Release(in); break;
+    case TaskPhase::kGrasp:
+      Grasp(in);
+      break;
+    case TaskPhase::kTurn:
+      Turn(in, dt_s);
+      break;
+    case TaskPhase::kRelease:
+      Release(in);
+      break;
     case TaskPhase::kDone:
-    case TaskPhase::kFailed: Hold(in); break;
+    case TaskPhase::kFailed:
+      Hold(in);
+      break;
   }
   return cmd_;
 }
@@ -112,8 +132,7 @@ void Intervention::StepController(const InterventionInputs& in, const DesiredEeP
 void Intervention::WaitForValve(const InterventionInputs& in) {
   if (!in.X_WV) {
     if (in.t_s - phase_start_s_ > task_.wait_for_valve_timeout_s) {
-      Fail("lost_valve", "the panel was not detected within task.wait_for_valve_timeout_s",
-           in.t_s);
+      Fail("lost_valve", "the panel was not detected within task.wait_for_valve_timeout_s", in.t_s);
     }
     Hold(in);
     return;
@@ -143,7 +162,8 @@ void Intervention::ReachByDmp(const InterventionInputs& in, const Pose3& X_WV, d
   cmd_.dmp_tau_s = step.tau_s;
   cmd_.X_VE_desired = PoseFromVec6(step.x);
   cmd_.has_desired = true;
-  StepController(in, {.X_BE = in.X_WB.inverse() * X_WV * cmd_.X_VE_desired, .align_approach = true});
+  StepController(in,
+                 {.X_BE = in.X_WB.inverse() * X_WV * cmd_.X_VE_desired, .align_approach = true});
   if (!step.finished) return;
   if (played_out_s_ < 0.0) played_out_s_ = in.t_s;
   // Close once E has stayed within the trigger distance of the grasp point for grasp_settle_s;
@@ -162,7 +182,8 @@ void Intervention::ReachByPilot(const InterventionInputs& in, const Pose3& X_WV)
   const JoystickIncrement increment = pilot_->Step(in.t_s, in.X_VE_seen.value_or(cmd_.X_VE), R_BV);
   teleop_->ApplyJoystick(increment, in.X_WB);
   StepController(in, teleop_->Request(in.X_WB, in.X_WB * X_BE(arm_, in.q)));
-  const Vec3 reference = recording_.rpy_VE_rad.empty() ? Vec3::Zero() : recording_.rpy_VE_rad.back();
+  const Vec3 reference =
+      recording_.rpy_VE_rad.empty() ? Vec3::Zero() : recording_.rpy_VE_rad.back();
   const Vec6 x = Vec6FromPose(cmd_.X_VE, reference);
   recording_.t_s.push_back(in.t_s);
   recording_.p_VE_V_m.push_back(x.head<3>());

@@ -45,11 +45,11 @@ enum class GripperState { kOpen, kMoving, kGrasped, kClosedEmpty };
 
 struct InterventionInputs {
   double t_s = 0.0;
-  Pose3 X_WB = Pose3::Identity();        // vehicle pose estimate
-  std::optional<Pose3> X_WV;             // target valve estimate (empty before the landmark)
-  ArmJoints q = ArmJoints::Zero();       // joint encoders, rad
+  Pose3 X_WB = Pose3::Identity();   // vehicle pose estimate
+  std::optional<Pose3> X_WV;        // target valve estimate (empty before the landmark)
+  ArmJoints q = ArmJoints::Zero();  // joint encoders, rad
   GripperState gripper = GripperState::kOpen;
-  std::string grasp_failure;             // why the last close did not hold (kClosedEmpty)
+  std::string grasp_failure;  // why the last close did not hold (kClosedEmpty)
   // What the pilot sees on the video, when the panel is in the picture: the gripper against
   // the valve as they are (a person judges the two together on one image, not through the
   // navigation chain; the pilot adds its own delay and errors). Empty: the pilot works from
@@ -65,13 +65,13 @@ struct InterventionCommand {
   GripperCommand gripper = GripperCommand::kNone;
   TaskPhase phase = TaskPhase::kWaitForValve;
   bool phase_changed = false;
-  ControllerOutput controller;           // level, switches and fallbacks of this tick
-  bool has_controller = false;           // controller was stepped this tick (reach only)
-  bool has_desired = false;              // x_VE_desired is meaningful (reach only)
+  ControllerOutput controller;  // level, switches and fallbacks of this tick
+  bool has_controller = false;  // controller was stepped this tick (reach only)
+  bool has_desired = false;     // x_VE_desired is meaningful (reach only)
   Pose3 X_VE_desired = Pose3::Identity();
-  Pose3 X_VE = Pose3::Identity();        // estimated, when the valve estimate exists
-  double dmp_phase_s = 1.0;              // DMP phase variable s (reproduction), 1 before
-  double dmp_tau_s = 0.0;                // DMP phase time
+  Pose3 X_VE = Pose3::Identity();  // estimated, when the valve estimate exists
+  double dmp_phase_s = 1.0;        // DMP phase variable s (reproduction), 1 before
+  double dmp_tau_s = 0.0;          // DMP phase time
 };
 
 class Intervention {
@@ -131,9 +131,9 @@ class Intervention {
   ArmJoints q_hold_ = ArmJoints::Zero();
   double roll_target_rad_ = 0.0;
   double roll_command_rad_ = 0.0;
-  double settled_since_s_ = -1.0;     // reach: since when E has been within the trigger
-  double played_out_s_ = -1.0;        // reach: when the DMP finished playing out
-  bool hold_latched_ = false;         // X_WB_hold_ holds a real pose
+  double settled_since_s_ = -1.0;  // reach: since when E has been within the trigger
+  double played_out_s_ = -1.0;     // reach: when the DMP finished playing out
+  bool hold_latched_ = false;      // X_WB_hold_ holds a real pose
   std::optional<double> grasp_time_s_;
   std::string failure_outcome_;
   std::string failure_reason_;

@@ -34,8 +34,8 @@ struct NavigationParams {
   double valve_angle_std_deg = 2.0;
   double initial_valve_angle_std_deg = 5.0;
   double valve_angle_drift_deg_per_sqrt_s = 2.0;  // random walk of a handle between measurements
-  double valve_angle_gate_sigma = 3.0;   // innovations beyond this many std are outliers
-  int valve_angle_reset_after = 5;       // ... unless this many agree in a row
+  double valve_angle_gate_sigma = 3.0;            // innovations beyond this many std are outliers
+  int valve_angle_reset_after = 5;                // ... unless this many agree in a row
   // Camera ticks without an accepted detection before the panel counts as lost.
   int lost_after_missed_ticks = 5;
 
@@ -86,9 +86,9 @@ struct NavigationParams {
              {.doc = "std of the scenario's initial handle angles before a measurement, deg",
               .min = 0.0,
               .exclusive_min = true});
-    a->Visit("valve_angle_drift_deg_per_sqrt_s", &valve_angle_drift_deg_per_sqrt_s,
-             {.doc = "random-walk std of a handle angle between measurements, deg/sqrt(s)",
-              .min = 0.0});
+    a->Visit(
+        "valve_angle_drift_deg_per_sqrt_s", &valve_angle_drift_deg_per_sqrt_s,
+        {.doc = "random-walk std of a handle angle between measurements, deg/sqrt(s)", .min = 0.0});
     a->Visit("valve_angle_gate_sigma", &valve_angle_gate_sigma,
              {.doc = "a measured handle angle farther than this many innovation std from the "
                      "estimate is dropped as an outlier",

@@ -11,22 +11,28 @@ namespace {
 
 GripperState ToGripperState(GripperPhase phase) {
   switch (phase) {
-    case GripperPhase::kOpen: return GripperState::kOpen;
-    case GripperPhase::kGrasped: return GripperState::kGrasped;
-    case GripperPhase::kClosedEmpty: return GripperState::kClosedEmpty;
+    case GripperPhase::kOpen:
+      return GripperState::kOpen;
+    case GripperPhase::kGrasped:
+      return GripperState::kGrasped;
+    case GripperPhase::kClosedEmpty:
+      return GripperState::kClosedEmpty;
     case GripperPhase::kClosing:
-    case GripperPhase::kOpening: return GripperState::kMoving;
+    case GripperPhase::kOpening:
+      return GripperState::kMoving;
   }
   return GripperState::kMoving;
 }
 
 std::unique_ptr<Intervention> MakeIntervention(const Scenario& s, const EpisodeSpec& e) {
   switch (e.mode) {
-    case EpisodeSpec::Mode::kPassive: return nullptr;
+    case EpisodeSpec::Mode::kPassive:
+      return nullptr;
     case EpisodeSpec::Mode::kReproduce:
       if (!e.model) throw std::invalid_argument("a reproduction episode needs a DMP model");
       return std::make_unique<Intervention>(s, *e.model);
-    case EpisodeSpec::Mode::kDemonstrate: return std::make_unique<Intervention>(s, e.demo_index);
+    case EpisodeSpec::Mode::kDemonstrate:
+      return std::make_unique<Intervention>(s, e.demo_index);
   }
   return nullptr;
 }
@@ -67,7 +73,8 @@ Simulation::Simulation(const Scenario& scenario, EpisodeSpec episode, Simulation
   navigator_.OnSensors(readings_);
 
   if (episode.mode == EpisodeSpec::Mode::kReproduce) {
-    const std::size_t ticks = static_cast<std::size_t>(scenario.sim.duration_s * scenario.sim.control_rate_hz) + 1;
+    const std::size_t ticks =
+        static_cast<std::size_t>(scenario.sim.duration_s * scenario.sim.control_rate_hz) + 1;
     reach_tau_s_.reserve(ticks);
     reach_p_VE_V_m_.reserve(ticks);
   }
@@ -84,15 +91,33 @@ Pose3 Simulation::X_WB_estimate() const {
 
 void Simulation::RunStage(Stage stage) {
   switch (stage) {
-    case Stage::kPerturbations: world_.ApplyPerturbations(); break;
-    case Stage::kHydrodynamics: world_.ApplyHydrodynamics(); break;
-    case Stage::kPhysics: world_.StepPhysics(); break;
-    case Stage::kSensors: SampleSensors(); break;
-    case Stage::kCamera: CameraTick(); break;
-    case Stage::kNavigation: NavigationTick(); break;
-    case Stage::kControl: ControlTick(); break;
-    case Stage::kTask: TaskTick(); break;
-    case Stage::kMetrics: LogRow(); break;
+    case Stage::kPerturbations:
+      world_.ApplyPerturbations();
+      break;
+    case Stage::kHydrodynamics:
+      world_.ApplyHydrodynamics();
+      break;
+    case Stage::kPhysics:
+      world_.StepPhysics();
+      break;
+    case Stage::kSensors:
+      SampleSensors();
+      break;
+    case Stage::kCamera:
+      CameraTick();
+      break;
+    case Stage::kNavigation:
+      NavigationTick();
+      break;
+    case Stage::kControl:
+      ControlTick();
+      break;
+    case Stage::kTask:
+      TaskTick();
+      break;
+    case Stage::kMetrics:
+      LogRow();
+      break;
   }
 }
 
@@ -153,15 +178,19 @@ void Simulation::ControlTick() {
   if (navigator_.imu()) nu_meas[3] = navigator_.imu()->w_WB_B.z();
   world_.RequestBodyWrench(velocity_controller_.Update(cmd.nu_B, nu_meas, control_dt_s_));
 
-  if (cmd.phase_changed) Emit({in.t_s, "task_phase", {{"phase", std::string(TaskPhaseName(cmd.phase))}}});
+  if (cmd.phase_changed)
+    Emit({in.t_s, "task_phase", {{"phase", std::string(TaskPhaseName(cmd.phase))}}});
   if (cmd.has_controller && cmd.controller.switched) {
-    Emit({in.t_s, cmd.controller.ik_fallback ? "ik_fallback" : "control_level",
+    Emit({in.t_s,
+          cmd.controller.ik_fallback ? "ik_fallback" : "control_level",
           {{"from", std::string(ControlLevelName(cmd.controller.previous_level))},
            {"to", std::string(ControlLevelName(cmd.controller.level))}}});
   }
-  if (cmd.phase == TaskPhase::kReach && cmd.has_desired && episode_.mode == EpisodeSpec::Mode::kReproduce) {
+  if (cmd.phase == TaskPhase::kReach && cmd.has_desired &&
+      episode_.mode == EpisodeSpec::Mode::kReproduce) {
     reach_tau_s_.push_back(cmd.dmp_tau_s);
-    reach_p_VE_V_m_.push_back((world_.X_WV(scenario_.task.valve_index).inverse() * world_.X_WE()).translation());
+    reach_p_VE_V_m_.push_back(
+        (world_.X_WV(scenario_.task.valve_index).inverse() * world_.X_WE()).translation());
   }
 }
 
@@ -176,7 +205,8 @@ void Simulation::TaskTick() {
   } else if (episode_.mode == EpisodeSpec::Mode::kDemonstrate) {
     Finish(true, "demonstrated", "the pilot reached the grasp pose and the grasp held");
   } else {
-    const double turned_deg = RadToDeg(world_.valve_angle_rad(scenario_.task.valve_index) - valve_angle_start_rad_);
+    const double turned_deg =
+        RadToDeg(world_.valve_angle_rad(scenario_.task.valve_index) - valve_angle_start_rad_);
     if (std::abs(turned_deg - scenario_.task.turn_deg) <= scenario_.task.turn_tolerance_deg) {
       Finish(true, "turned", "the valve was grasped and turned by task.turn_deg");
     } else {
@@ -250,7 +280,8 @@ void Simulation::LogRow() {
 
 void Simulation::FillFinalMetrics() {
   if (nav_error_count_ > 0) {
-    summary_.nav_position_rms_m = std::sqrt(nav_error_sq_sum_ / static_cast<double>(nav_error_count_));
+    summary_.nav_position_rms_m =
+        std::sqrt(nav_error_sq_sum_ / static_cast<double>(nav_error_count_));
   }
   if (summary_.camera_frames > 0) {
     summary_.detection_rate =

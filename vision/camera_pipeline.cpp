@@ -1,9 +1,9 @@
 #include "vision/camera_pipeline.hpp"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace valvesim {
@@ -68,7 +68,8 @@ std::vector<Occluder> ArmOccluders(const ArmParams& arm, const CameraParams& cam
     const Vec3 a = X_CA * chain[i];
     const Vec3 b = X_CA * chain[i + 1];
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kStep_m)));
-    for (int j = 0; j <= n; ++j) out.push_back({a + (b - a) * (static_cast<double>(j) / n), radius_m});
+    for (int j = 0; j <= n; ++j)
+      out.push_back({a + (b - a) * (static_cast<double>(j) / n), radius_m});
   }
   return out;
 }

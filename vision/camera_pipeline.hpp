@@ -7,13 +7,12 @@
 // never reads a clock itself and its results never depend on one.
 // Determinism: cv::setNumThreads(vision.opencv_threads) is applied when a pipeline is built
 // (process-wide); llvmpipe's threads are pinned by the renderer. Same inputs, same outputs.
+#include <opencv2/core.hpp>
 #include <optional>
 
-#include <opencv2/core.hpp>
-
+#include "core/arm_kinematics.hpp"
 #include "core/detection.hpp"
 #include "core/scenario.hpp"
-#include "core/arm_kinematics.hpp"
 #include "core/scene.hpp"
 #include "vision/image_noise.hpp"
 #include "vision/panel_detector.hpp"

@@ -99,8 +99,9 @@ cv::Rect ValveAngleEstimator::SearchRegion(const Pose3& X_CP, int k) const {
     v0 = std::min(v0, q.y() / q.z());
     v1 = std::max(v1, q.y() / q.z());
   }
-  const cv::Rect r(cv::Point(static_cast<int>(std::floor(u0)), static_cast<int>(std::floor(v0))),
-                   cv::Point(static_cast<int>(std::ceil(u1)) + 1, static_cast<int>(std::ceil(v1)) + 1));
+  const cv::Rect r(
+      cv::Point(static_cast<int>(std::floor(u0)), static_cast<int>(std::floor(v0))),
+      cv::Point(static_cast<int>(std::ceil(u1)) + 1, static_cast<int>(std::ceil(v1)) + 1));
   const cv::Rect image(0, 0, camera_.width_px, camera_.height_px);
   if ((r & image) != r) return {};
   return r;
@@ -225,7 +226,8 @@ double ValveAngleEstimator::RefineByContrast(const cv::Mat& gray, const Eigen::M
       best_s = s;
     }
   }
-  const auto arg = static_cast<int>(std::max_element(best_s.begin(), best_s.end()) - best_s.begin());
+  const auto arg =
+      static_cast<int>(std::max_element(best_s.begin(), best_s.end()) - best_s.begin());
   double delta = 0.0;
   if (arg > 0 && arg < 24) {
     const double a = best_s[static_cast<std::size_t>(arg - 1)];

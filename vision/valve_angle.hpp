@@ -16,10 +16,9 @@
 // nothing passes, the segments disagree, or there is no contrast, or when a part of the robot
 // itself (an Occluder, known from the joint encoders) covers the region: the jaws in front of a
 // handle make bars of their own, consistent enough to fool any filter downstream.
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "core/camera_model.hpp"
 #include "core/panel_model.hpp"
@@ -56,8 +55,8 @@ class ValveAngleEstimator {
   void MaskAroundBar(const Pose3& X_CP, int k, const cv::Rect& roi);
   double BarContrast(const cv::Mat& gray, const Eigen::Matrix3d& H, const Eigen::Vector2d& c,
                      double theta) const;
-  double RefineByContrast(const cv::Mat& gray, const Eigen::Matrix3d& H,
-                          const Eigen::Vector2d& c, double* theta) const;
+  double RefineByContrast(const cv::Mat& gray, const Eigen::Matrix3d& H, const Eigen::Vector2d& c,
+                          double* theta) const;
 
   CameraParams camera_;
   PanelParams panel_;

@@ -547,8 +547,10 @@ TEST(Navigator, ValveEstimateExistsOnlyAfterTheFirstDetectionAndSurvivesOcclusio
   PanelParams truth = s.panel;
   truth.position_W_m = f.p_WP;
   truth.heading_deg = RadToDeg(f.heading);
-  EXPECT_LE((v->X_WV.translation() - (truth.X_WP() * truth.X_PV(1, angles.angle_rad(1))).translation()).norm(),
-            1e-6);
+  EXPECT_LE(
+      (v->X_WV.translation() - (truth.X_WP() * truth.X_PV(1, angles.angle_rad(1))).translation())
+          .norm(),
+      1e-6);
   // Occluded for a while: the estimate stays, its uncertainty grows with the vehicle's.
   for (int i = 2; i < 30; ++i) nav.OnCamera(0.1 * i, nullptr);
   const std::optional<ValveEstimate> later = nav.valve(1);

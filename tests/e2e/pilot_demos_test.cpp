@@ -65,8 +65,8 @@ TEST(PilotDemonstrations, ThePilotGraspsTheValveByTeleoperationAndEachDemonstrat
 TEST(PilotDemonstrations, TheDmpLearnedFromThePilotTurnsTheValve) {
   // No demonstration files: `valvesim run` records the pilot, learns, then reproduces.
   TempDir dir;
-  const auto scenario =
-      dir.Write("learn.json", R"({"sim": {"duration_s": 120}, "demonstrations": {"pilot_count": 2}})");
+  const auto scenario = dir.Write(
+      "learn.json", R"({"sim": {"duration_s": 120}, "demonstrations": {"pilot_count": 2}})");
   RunOptions o;
   o.scenario = scenario;
   o.out_dir = dir / "out";
@@ -79,7 +79,8 @@ TEST(PilotDemonstrations, TheDmpLearnedFromThePilotTurnsTheValve) {
   EXPECT_EQ(m["demonstrations"], 2);
   const Scenario defaults;
   EXPECT_LE(m["grasp_position_error_m"].get<double>(), defaults.task.grasp_position_tolerance_m);
-  EXPECT_LE(m["grasp_orientation_error_deg"].get<double>(), defaults.task.grasp_angle_tolerance_deg);
+  EXPECT_LE(m["grasp_orientation_error_deg"].get<double>(),
+            defaults.task.grasp_angle_tolerance_deg);
   EXPECT_LT(m["rms_to_demo_mean_m"].get<double>(), 0.03);
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "demos" / "demo_00.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "demos" / "demo_01.csv"));

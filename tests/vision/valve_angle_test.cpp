@@ -68,15 +68,16 @@ TEST_F(ValveAngleTest, AccurateAtObliqueViewsThroughTheTruePose) {
       err_deg.push_back(RadToDeg(HalfTurnDistance(*out[k], angles[k])));
     }
   }
-  std::printf("[ valve angle, true pose ] known %zu/%d, error median %.2f deg, 90th pct %.2f "
-              "deg, max %.2f deg\n",
-              err_deg.size(), total, Median(err_deg),
-              [&] {
-                std::vector<double> v = err_deg;
-                std::sort(v.begin(), v.end());
-                return v.empty() ? 0.0 : v[v.size() * 9 / 10];
-              }(),
-              Max(err_deg));
+  std::printf(
+      "[ valve angle, true pose ] known %zu/%d, error median %.2f deg, 90th pct %.2f "
+      "deg, max %.2f deg\n",
+      err_deg.size(), total, Median(err_deg),
+      [&] {
+        std::vector<double> v = err_deg;
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : v[v.size() * 9 / 10];
+      }(),
+      Max(err_deg));
   EXPECT_LE(Median(err_deg), 2.0);
   EXPECT_GE(static_cast<int>(err_deg.size()), total / 2);
 }
@@ -125,7 +126,9 @@ TEST_F(ValveAngleTest, AValveBehindTheRobotsOwnPartsIsUnknownTheOthersStayMeasur
   est.Estimate(gray, X_CP, &masked, {jaw});
   EXPECT_FALSE(masked[1].has_value());
   for (std::size_t k = 0; k < masked.size(); ++k) {
-    if (k != 1) EXPECT_EQ(masked[k], free[k]) << "valve " << k;
+    if (k != 1) {
+      EXPECT_EQ(masked[k], free[k]) << "valve " << k;
+    }
   }
   // Behind the panel, or to the side of every valve, it hides nothing.
   EXPECT_FALSE(est.Occluded(X_CP, 1, {{p_CV + 0.2 * p_CV.normalized(), 0.03}}));
