@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "app/commands.hpp"
@@ -24,42 +25,50 @@ Scenario LoadDefaults(const TempDir& dir) {
   return LoadScenarioFile(dir.Write("pilot.json", R"({"sim": {"duration_s": 120}})"), load);
 }
 
-TEST(PilotDemonstrations, ThePilotGraspsTheValveByTeleoperationAndEachDemonstrationDiffers) {
+// Half way there: the first sample at half the start's distance from the grasp point.
+Vec3 Halfway(const Demonstration& d) {
+  const double half_m = d.p_VE_V_m.front().norm() / 2.0;
+  for (const Vec3& p : d.p_VE_V_m) {
+    if (p.norm() <= half_m) return p;
+  }
+  return d.p_VE_V_m.back();
+}
+
+TEST(PilotDemonstrations, FiveDemonstrationsGraspTheValveByTeleoperationEachItsOwnWay) {
   TempDir dir;
   const Scenario s = LoadDefaults(dir);
   std::ostringstream log;
-  const std::vector<DemoRecord> demos = RecordDemonstrations(s, 2, log);
-  ASSERT_EQ(demos.size(), 2u);
-  for (const DemoRecord& d : demos) {
-    const RunSummary& m = d.summary;
+  const std::vector<DemoRecord> demos = RecordDemonstrations(s, 5, log);
+  ASSERT_EQ(demos.size(), 5u);
+  for (std::size_t k = 0; k < demos.size(); ++k) {
+    SCOPED_TRACE(::testing::Message() << "demonstration " << k);
+    const RunSummary& m = demos[k].summary;
     EXPECT_EQ(m.outcome, "demonstrated") << m.reason;
     ASSERT_TRUE(m.success);
-    // The gripper's test at the pilot's grasp, well inside its tolerances.
-    EXPECT_LE(*m.grasp_position_error_m, 0.006);
-    EXPECT_LE(*m.grasp_orientation_error_deg, 3.0);
+    // The gripper's test when it closes where the pilot stopped: within 1 cm and 2 deg.
+    EXPECT_LE(*m.grasp_position_error_m, 0.01);
+    EXPECT_LE(*m.grasp_orientation_error_deg, 2.0);
     EXPECT_LT(*m.max_contact_impulse_Ns, 1.0) << "the pilot bumped the panel";
     // A person's pace: neither instantaneous nor the pilot's timeout.
     EXPECT_GT(m.sim_time_s, 15.0);
     EXPECT_LT(m.sim_time_s, s.pilot.timeout_s);
     // The recording: from the start pose to the grasp point (the estimate, as the robot saw it).
-    const Demonstration& demo = d.demonstration;
+    const Demonstration& demo = demos[k].demonstration;
     EXPECT_EQ(DemonstrationProblem(demo), "");
     EXPECT_GT(demo.p_VE_V_m.front().norm(), 0.15);
     EXPECT_LT(demo.p_VE_V_m.back().norm(), 0.012);
   }
-  // Two people never move alike: half way there (the first sample at half the start's distance
-  // from the grasp point), the paths are apart (Fig. 10's spread).
-  const auto halfway = [](const Demonstration& d) {
-    const double half_m = d.p_VE_V_m.front().norm() / 2.0;
-    for (const Vec3& p : d.p_VE_V_m) {
-      if (p.norm() <= half_m) return p;
+  // Five people never move alike: half way to the valve, every two paths are >= 3 cm apart
+  // (the spread of the paper's Fig. 10).
+  double closest_m = 1e9;
+  for (std::size_t i = 0; i < demos.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      closest_m = std::min(
+          closest_m, (Halfway(demos[i].demonstration) - Halfway(demos[j].demonstration)).norm());
     }
-    return d.p_VE_V_m.back();
-  };
-  const Demonstration& a = demos[0].demonstration;
-  const Demonstration& b = demos[1].demonstration;
-  EXPECT_GT((halfway(a) - halfway(b)).norm(), 0.03);
-  EXPECT_NE(a.duration_s(), b.duration_s());
+  }
+  std::printf("[ pilot ] closest two demonstrations half way: %.3f m\n", closest_m);
+  EXPECT_GE(closest_m, 0.03);
 }
 
 TEST(PilotDemonstrations, TheDmpLearnedFromThePilotTurnsTheValve) {
