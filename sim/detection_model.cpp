@@ -7,13 +7,6 @@
 namespace valvesim {
 namespace {
 
-Vec3 NormalVec3(Rng& rng, double stddev) {
-  const double x = rng.Normal(0.0, stddev);
-  const double y = rng.Normal(0.0, stddev);
-  const double z = rng.Normal(0.0, stddev);
-  return Vec3(x, y, z);
-}
-
 // [0, pi): a T-bar handle angle is defined modulo pi.
 double WrapHalfTurn(double angle_rad) {
   const double a = std::fmod(angle_rad, kPi);

@@ -3,7 +3,6 @@
 #include <cmath>
 
 namespace valvesim {
-namespace {
 
 Vec3 NormalVec3(Rng& rng, double stddev) {
   const double x = rng.Normal(0.0, stddev);
@@ -11,8 +10,6 @@ Vec3 NormalVec3(Rng& rng, double stddev) {
   const double z = rng.Normal(0.0, stddev);
   return Vec3(x, y, z);
 }
-
-}  // namespace
 
 Mat3 RotationFromVector(const Vec3& v) {
   const double angle = v.norm();

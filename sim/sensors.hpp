@@ -13,6 +13,9 @@
 
 namespace valvesim {
 
+/// Three independent N(0, stddev^2) draws, x then y then z (the order keeps streams portable).
+Vec3 NormalVec3(Rng& rng, double stddev);
+
 /// The navigation filter's initial state and its source (a position fix at the start).
 struct InitialFix {
   double t_s = 0.0;

@@ -12,25 +12,13 @@ namespace {
 
 using namespace valvesim::testing;
 
-class RendererTest : public ::testing::Test {
+class RendererTest : public RenderingTest {
  protected:
-  static void SetUpTestSuite() {
-    scenario_ = new Scenario(VisionScenario());
-    renderer_ = new Renderer(*scenario_);
-  }
-  static void TearDownTestSuite() {
-    delete renderer_;
-    delete scenario_;
-  }
   // Camera squarely in front of the panel at `d` m, optical axis through the face centre.
   static Pose3 Frontal(double d) {
     return scenario_->panel.X_WP() * MakePose(Mat3::Identity(), Vec3(0, 0, -d));
   }
-  static Scenario* scenario_;
-  static Renderer* renderer_;
 };
-Scenario* RendererTest::scenario_ = nullptr;
-Renderer* RendererTest::renderer_ = nullptr;
 
 TEST_F(RendererTest, ImageHasTheCameraSize) {
   const cv::Mat& img = renderer_->Render(SceneForCamera(*scenario_, Frontal(1.2), {}));

@@ -23,26 +23,7 @@ TEST(HalfTurn, FoldAndDistance) {
   EXPECT_NEAR(HalfTurnDistance(0.0, kPi / 2), kPi / 2, 1e-12);
 }
 
-class ValveAngleTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    scenario_ = new Scenario(VisionScenario());
-    renderer_ = new Renderer(*scenario_);
-  }
-  static void TearDownTestSuite() {
-    delete renderer_;
-    delete scenario_;
-  }
-  static cv::Mat Gray(const SceneState& scene) {
-    cv::Mat g;
-    cv::cvtColor(renderer_->Render(scene), g, cv::COLOR_BGR2GRAY);
-    return g;
-  }
-  static Scenario* scenario_;
-  static Renderer* renderer_;
-};
-Scenario* ValveAngleTest::scenario_ = nullptr;
-Renderer* ValveAngleTest::renderer_ = nullptr;
+class ValveAngleTest : public RenderingTest {};
 
 TEST_F(ValveAngleTest, AccurateAtObliqueViewsThroughTheTruePose) {
   const Scenario& s = *scenario_;

@@ -8,10 +8,13 @@
 #include <filesystem>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "core/arm_kinematics.hpp"
 #include "core/rng.hpp"
 #include "core/scenario.hpp"
 #include "core/scene.hpp"
+#include "vision/renderer.hpp"
 
 namespace valvesim::testing {
 
@@ -97,5 +100,25 @@ inline double Median(std::vector<double> v) {
 inline double Max(const std::vector<double>& v) {
   return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
 }
+
+/// Fixture: one scenario (VisionScenario) and one renderer, with its GL context, per suite.
+class RenderingTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scenario_ = new Scenario(VisionScenario());
+    renderer_ = new Renderer(*scenario_);
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete scenario_;
+  }
+  static cv::Mat Gray(const SceneState& scene) {
+    cv::Mat g;
+    cv::cvtColor(renderer_->Render(scene), g, cv::COLOR_BGR2GRAY);
+    return g;
+  }
+  inline static Scenario* scenario_ = nullptr;
+  inline static Renderer* renderer_ = nullptr;
+};
 
 }  // namespace valvesim::testing
