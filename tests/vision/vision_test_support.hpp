@@ -6,9 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <vector>
-
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "core/arm_kinematics.hpp"
 #include "core/rng.hpp"
@@ -77,7 +76,8 @@ inline Pose3 RandomCameraPose(const Scenario& s, Rng& rng, double min_distance_m
     R_PC.col(2) = z_C;
     R_PC.col(0) = x0;
     R_PC.col(1) = z_C.cross(x0);
-    R_PC = R_PC * Eigen::AngleAxisd(DegToRad(rng.Uniform(-8.0, 8.0)), Vec3::UnitZ()).toRotationMatrix();
+    R_PC = R_PC *
+           Eigen::AngleAxisd(DegToRad(rng.Uniform(-8.0, 8.0)), Vec3::UnitZ()).toRotationMatrix();
     const Pose3 X_PC = MakePose(R_PC, p_PC_P);
     if (!PanelInView(s, X_PC.inverse(), 4.0)) continue;
     return X_WP * X_PC;
