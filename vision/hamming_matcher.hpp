@@ -51,6 +51,8 @@ class HammingMatcher {
   int nx_ = 0, ny_ = 0;
   std::vector<int> cell_begin_;
   std::vector<int> order_;
+  std::vector<Descriptor256> grid_train_;  // train_ and xy_ in order_'s order
+  std::vector<Eigen::Vector2d> grid_xy_;
 };
 
 }  // namespace valvesim
