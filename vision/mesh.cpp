@@ -1,5 +1,6 @@
 #include "vision/mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace valvesim {
@@ -55,8 +56,8 @@ void AppendCylinder(Mesh* mesh, const Pose3& X, double radius_m, double length_m
     const Vec3 n(std::cos(a), std::sin(a), 0.0);
     for (double z : {0.0, length_m}) {
       const Vec3 p = X * Vec3(radius_m * n.x(), radius_m * n.y(), z);
-      mesh->vertices.push_back({F3(p), F3(R * n), {static_cast<float>(i) / segments,
-                                                   static_cast<float>(z / length_m)}});
+      mesh->vertices.push_back(
+          {F3(p), F3(R * n), {static_cast<float>(i) / segments, static_cast<float>(z / length_m)}});
     }
   }
   for (int i = 0; i < segments; ++i) {
@@ -81,20 +82,30 @@ void AppendCylinder(Mesh* mesh, const Pose3& X, double radius_m, double length_m
 }
 
 void AppendRectangleZ(Mesh* mesh, double x0, double y0, double x1, double y1, double z_m,
-                      double u_max, double v_max) {
+                      double u_max, double v_max, int cells_x, int cells_y) {
   const auto base = static_cast<std::uint32_t>(mesh->vertices.size());
-  const auto fu = static_cast<float>(u_max);
-  const auto fv = static_cast<float>(v_max);
   const std::array<float, 3> n = {0.0f, 0.0f, -1.0f};
-  auto V = [&](double x, double y, float u, float v) {
-    mesh->vertices.push_back({F3(Vec3(x, y, z_m)), n, {u, v}});
-  };
-  V(x0, y0, 0.0f, 0.0f);
-  V(x1, y0, fu, 0.0f);
-  V(x1, y1, fu, fv);
-  V(x0, y1, 0.0f, fv);
-  // Counter-clockwise seen from -z (the side the normal points to).
-  for (std::uint32_t i : {0u, 2u, 1u, 0u, 3u, 2u}) mesh->indices.push_back(base + i);
+  const int nx = std::max(1, cells_x);
+  const int ny = std::max(1, cells_y);
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      const double fx = static_cast<double>(i) / nx;
+      const double fy = static_cast<double>(j) / ny;
+      mesh->vertices.push_back({F3(Vec3(x0 + fx * (x1 - x0), y0 + fy * (y1 - y0), z_m)),
+                                n,
+                                {static_cast<float>(fx * u_max), static_cast<float>(fy * v_max)}});
+    }
+  }
+  const auto row = static_cast<std::uint32_t>(nx + 1);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const std::uint32_t a =
+          base + static_cast<std::uint32_t>(j) * row + static_cast<std::uint32_t>(i);
+      const std::uint32_t b = a + 1, c = a + row + 1, d = a + row;
+      // Counter-clockwise seen from -z (the side the normal points to).
+      for (std::uint32_t k : {a, c, b, a, d, c}) mesh->indices.push_back(k);
+    }
+  }
 }
 
 }  // namespace valvesim

@@ -31,8 +31,9 @@ void AppendCylinder(Mesh* mesh, const Pose3& X_MCyl, double radius_m, double len
                     int segments);
 
 /// Rectangle in M's z = z_m plane spanning [x0, x1] x [y0, y1], normal -z, texture coordinate
-/// (0, 0) at (x0, y0) and (u_max, v_max) at (x1, y1).
+/// (0, 0) at (x0, y0) and (u_max, v_max) at (x1, y1); split into cells_x x cells_y quads (for
+/// lighting computed per vertex to follow the lamp's cone and the distance over it).
 void AppendRectangleZ(Mesh* mesh, double x0, double y0, double x1, double y1, double z_m,
-                      double u_max, double v_max);
+                      double u_max, double v_max, int cells_x = 1, int cells_y = 1);
 
 }  // namespace valvesim

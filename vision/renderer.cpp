@@ -19,13 +19,76 @@ namespace {
 
 // Positions and normals arrive in the body's frame and are moved to the camera frame C
 // (OpenCV axes) by u_X_CM; u_proj = GlProjection * X_GlEye_C takes C to clip space.
-constexpr const char* kVertexShader = R"(#version 330 core
+//
+// Underwater light: ambient light from above plus a lamp at the camera, both attenuated along
+// the path, then mixed towards the water colour with distance: colour = albedo * gain + water
+// * (1 - t). It is evaluated per vertex (meshes are split finely enough for it to be smooth),
+// which leaves the fragment one multiply-add; on llvmpipe that halves the cost of a frame
+// filled with the panel. The seabed, one large plane seen at grazing angles, keeps it per
+// pixel (it covers a small part of the usual views).
+constexpr const char* kLight = R"(
+uniform vec3 u_water;
+uniform vec3 u_up_C;
+uniform float u_attenuation;
+uniform float u_ambient;
+uniform float u_lamp;
+uniform float u_cos_cone;
+// gain: what multiplies the albedo; t: the fraction of the light that is not water.
+void Light(vec3 p_C, vec3 n_C, out float gain, out float t) {
+  float d = length(p_C);
+  vec3 v = p_C / d;
+  vec3 n = faceforward(normalize(n_C), v, normalize(n_C));
+  float lambert = max(dot(n, -v), 0.0);
+  float spot = smoothstep(u_cos_cone - 0.15, u_cos_cone + 0.05, v.z);
+  float sky = 0.55 + 0.45 * dot(n, u_up_C);
+  t = exp(-u_attenuation * d);
+  gain = t * (u_ambient * sky + u_lamp * lambert * spot * t / (1.0 + 0.15 * d * d));
+}
+)";
+
+constexpr const char* kVertexInputs = R"(
 layout(location = 0) in vec3 a_p;
 layout(location = 1) in vec3 a_n;
 layout(location = 2) in vec2 a_uv;
 uniform mat4 u_X_CM;
 uniform mat4 u_proj;
 uniform vec2 u_uv_scale;
+)";
+
+// Lit per vertex: the fragment gets the water's share of the colour and the gain on the
+// albedo (plain materials: the whole colour), and as few varyings as possible (llvmpipe
+// interpolates each component at every pixel).
+constexpr const char* kLitVertexMain = R"(
+uniform vec3 u_albedo;
+out vec4 v_fog_gain;
+out vec2 v_uv;
+void main() {
+  vec4 p = u_X_CM * vec4(a_p, 1.0);
+  float gain, t;
+  Light(p.xyz, mat3(u_X_CM) * a_n, gain, t);
+  v_fog_gain = vec4(u_water * (1.0 - t) + u_albedo * gain, gain);
+  v_uv = a_uv * u_uv_scale;
+  gl_Position = u_proj * p;
+}
+)";
+
+constexpr const char* kPlainFragment = R"(#version 330 core
+in vec4 v_fog_gain;
+out vec4 frag;
+void main() { frag = vec4(v_fog_gain.rgb, 1.0); }
+)";
+
+// Textured: u_albedo is black, so v_fog_gain.rgb is the water's share alone.
+constexpr const char* kTexturedFragment = R"(#version 330 core
+in vec4 v_fog_gain;
+in vec2 v_uv;
+uniform sampler2D u_texture;
+out vec4 frag;
+void main() { frag = vec4(texture(u_texture, v_uv).rgb * v_fog_gain.a + v_fog_gain.rgb, 1.0); }
+)";
+
+// Lit per pixel (the seabed).
+constexpr const char* kPixelVertexMain = R"(
 out vec3 v_p_C;
 out vec3 v_n_C;
 out vec2 v_uv;
@@ -38,51 +101,27 @@ void main() {
 }
 )";
 
-// Underwater shading: ambient light from above plus a lamp at the camera, both attenuated
-// along the path, then mixed towards the water colour with distance.
-constexpr const char* kShadeFunction = R"(
+constexpr const char* kPixelFragmentMain = R"(
 in vec3 v_p_C;
 in vec3 v_n_C;
 in vec2 v_uv;
-uniform vec3 u_water;
-uniform vec3 u_up_C;
-uniform float u_attenuation;
-uniform float u_ambient;
-uniform float u_lamp;
-uniform float u_cos_cone;
-out vec4 frag;
-vec3 Shade(vec3 albedo) {
-  float d = length(v_p_C);
-  vec3 v = v_p_C / d;
-  vec3 n = faceforward(normalize(v_n_C), v, normalize(v_n_C));
-  float lambert = max(dot(n, -v), 0.0);
-  float spot = smoothstep(u_cos_cone - 0.15, u_cos_cone + 0.05, v.z);
-  float sky = 0.55 + 0.45 * dot(n, u_up_C);
-  float t = exp(-u_attenuation * d);
-  vec3 lit = albedo * (u_ambient * sky + u_lamp * lambert * spot * t / (1.0 + 0.15 * d * d));
-  return mix(u_water, lit, t);
-}
-)";
-
-constexpr const char* kPlainMain = R"(
-uniform vec3 u_colour;
-void main() { frag = vec4(Shade(u_colour), 1.0); }
-)";
-
-constexpr const char* kTexturedMain = R"(
 uniform sampler2D u_texture;
-void main() { frag = vec4(Shade(texture(u_texture, v_uv).rgb), 1.0); }
+out vec4 frag;
+void main() {
+  float gain, t;
+  Light(v_p_C, v_n_C, gain, t);
+  frag = vec4(texture(u_texture, v_uv).rgb * gain + u_water * (1.0 - t), 1.0);
+}
 )";
 
 struct Program {
   GLuint id = 0;
-  GLint X_CM, proj, uv_scale, water, up_C, attenuation, ambient, lamp, cos_cone, colour, texture;
+  GLint X_CM, proj, uv_scale, water, up_C, attenuation, ambient, lamp, cos_cone, albedo, texture;
 };
 
-Program MakeProgram(const char* main_source) {
-  const std::string fs = std::string("#version 330 core\n") + kShadeFunction + main_source;
+Program MakeProgram(const std::string& vertex_source, const std::string& fragment_source) {
   Program p;
-  p.id = CompileGlProgram(kVertexShader, fs.c_str());
+  p.id = CompileGlProgram(vertex_source.c_str(), fragment_source.c_str());
   auto loc = [&](const char* name) { return glGetUniformLocation(p.id, name); };
   p.X_CM = loc("u_X_CM");
   p.proj = loc("u_proj");
@@ -93,9 +132,20 @@ Program MakeProgram(const char* main_source) {
   p.ambient = loc("u_ambient");
   p.lamp = loc("u_lamp");
   p.cos_cone = loc("u_cos_cone");
-  p.colour = loc("u_colour");
+  p.albedo = loc("u_albedo");
   p.texture = loc("u_texture");
   return p;
+}
+
+const std::string kVersion = "#version 330 core\n";
+
+Program LitPerVertex(const char* fragment_source) {
+  return MakeProgram(kVersion + kVertexInputs + kLight + kLitVertexMain, fragment_source);
+}
+
+Program LitPerPixel() {
+  return MakeProgram(kVersion + kVertexInputs + kPixelVertexMain,
+                     kVersion + kLight + kPixelFragmentMain);
 }
 
 struct GpuMesh {
@@ -141,7 +191,8 @@ GLuint UploadTexture(const cv::Mat& bgr, bool repeat) {
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.cols, img.rows, 0, GL_BGR, GL_UNSIGNED_BYTE,
                img.data);
   glGenerateMipmap(GL_TEXTURE_2D);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  // The nearest mip level, bilinear within it: a third cheaper than trilinear on llvmpipe.
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   const GLint wrap = repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
@@ -183,6 +234,7 @@ struct Renderer::Impl {
   GlContext context;
   Program plain;
   Program textured;
+  Program seabed;
   std::vector<SceneObject> objects;
   std::vector<GpuMesh> meshes;
   std::vector<std::size_t> draw_order;  // indices into objects, nearest first
@@ -190,12 +242,14 @@ struct Renderer::Impl {
   GLuint seabed_texture = 0;
   Eigen::Matrix4f proj;
   AnchorPoses poses;
-  cv::Mat image;
+  cv::Mat image;  // BGR
+  cv::Mat bgra;   // a header over the context's pixels
 
   Impl(const Scenario& s, const cv::Mat& panel_bgr)
       : scenario(s), context(s.camera.width_px, s.camera.height_px, s.vision.render_threads) {
-    plain = MakeProgram(kPlainMain);
-    textured = MakeProgram(kTexturedMain);
+    plain = LitPerVertex(kPlainFragment);
+    textured = LitPerVertex(kTexturedFragment);
+    seabed = LitPerPixel();
     objects = BuildSceneObjects(s);
     for (const SceneObject& o : objects) meshes.push_back(Upload(o.mesh));
     for (std::size_t i = 0; i < objects.size(); ++i) draw_order.push_back(i);
@@ -237,14 +291,16 @@ struct Renderer::Impl {
     const Program* current = nullptr;
     for (const std::size_t i : draw_order) {
       const SceneObject& o = objects[i];
-      const Program* p = o.material == Material::kPlain ? &plain : &textured;
+      const Program* p = o.material == Material::kPlain          ? &plain
+                         : o.material == Material::kPanelTexture ? &textured
+                                                                 : &seabed;
       if (p != current) SetCommon(*p, X_WC);
       current = p;
       SetMatrix(p->X_CM, GlModel(X_CW * ObjectPose_W(o, poses, kJawThickness_m)));
       glUniform2f(p->uv_scale, float(o.uv_scale.x()), float(o.uv_scale.y()));
-      if (p == &plain) {
-        glUniform3f(p->colour, float(o.rgb.x()), float(o.rgb.y()), float(o.rgb.z()));
-      } else {
+      const Vec3 albedo = p == &plain ? o.rgb : Vec3::Zero();  // textured: see kTexturedFragment
+      glUniform3f(p->albedo, float(albedo.x()), float(albedo.y()), float(albedo.z()));
+      if (p != &plain) {
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D,
                       o.material == Material::kPanelTexture ? panel_texture : seabed_texture);
@@ -266,12 +322,16 @@ Renderer::Renderer(const Scenario& scenario, const cv::Mat& panel_texture_bgr)
 
 Renderer::~Renderer() = default;
 
-const cv::Mat& Renderer::Render(const SceneState& scene) {
+const cv::Mat& Renderer::RenderBgra(const SceneState& scene) {
   impl_->context.MakeCurrent();
   impl_->Draw(scene);
-  const cv::Mat bgra(impl_->context.height(), impl_->context.width(), CV_8UC4,
-                     const_cast<std::uint8_t*>(impl_->context.pixels()));
-  cv::cvtColor(bgra, impl_->image, cv::COLOR_BGRA2BGR);
+  impl_->bgra = cv::Mat(impl_->context.height(), impl_->context.width(), CV_8UC4,
+                        const_cast<std::uint8_t*>(impl_->context.pixels()));
+  return impl_->bgra;
+}
+
+const cv::Mat& Renderer::Render(const SceneState& scene) {
+  cv::cvtColor(RenderBgra(scene), impl_->image, cv::COLOR_BGRA2BGR);
   return impl_->image;
 }
 

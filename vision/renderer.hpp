@@ -34,6 +34,9 @@ class Renderer {
   /// overwritten) until the next call. scene.valve_angle_rad may be shorter than the panel's
   /// valves: the missing ones use their initial angles.
   const cv::Mat& Render(const SceneState& scene);
+  /// As Render, but the GL framebuffer itself, BGRA 8UC4 (no conversion; what vision needs
+  /// when the frame is not degraded). Valid until the next Render or RenderBgra.
+  const cv::Mat& RenderBgra(const SceneState& scene);
 
   /// Camera pose in W for this scene.
   Pose3 X_WC(const SceneState& scene) const;

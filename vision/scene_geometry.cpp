@@ -1,5 +1,6 @@
 #include "vision/scene_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -38,8 +39,10 @@ void AddPanel(const Scenario& s, std::vector<SceneObject>* out) {
   const PanelParams& p = s.panel;
   SceneObject face = Object(Anchor::kPanel, 0, Vec3::Ones());
   face.material = Material::kPanelTexture;
+  // Lit per vertex: cells of about 5 cm, a few degrees of the lamp's cone from 0.5 m.
   AppendRectangleZ(&face.mesh, -p.width_m / 2, -p.height_m / 2, p.width_m / 2, p.height_m / 2,
-                   0.0, 1.0, 1.0);
+                   0.0, 1.0, 1.0, std::max(1, static_cast<int>(std::ceil(p.width_m / 0.05))),
+                   std::max(1, static_cast<int>(std::ceil(p.height_m / 0.05))));
   out->push_back(std::move(face));
   SceneObject body = Object(Anchor::kPanel, 0, kPanelBody);
   // 1 mm behind the textured face, so the two never fight for depth.
