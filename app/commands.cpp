@@ -92,6 +92,8 @@ Json VisionTimingJson(const RenderedPerception* perception) {
     j[VisionStageName(static_cast<VisionStage>(i))] = t.seconds[static_cast<std::size_t>(i)];
   }
   j["frames"] = t.frames;
+  j["tracked_frames"] = t.tracked_frames;
+  j["full_frame_searches"] = t.full_frame_searches;
   return j;
 }
 

@@ -32,13 +32,14 @@ std::optional<PanelDetection> VisionPipeline::Analyze(const cv::Mat& image,
                                                       const std::optional<Pose3>& prior_X_CP,
                                                       StageTimer* timer,
                                                       const std::vector<Occluder>& occluders) {
-  if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
-    throw std::invalid_argument("VisionPipeline: expected an 8-bit BGR or grey image");
+  const int channels = image.channels();
+  if (image.depth() != CV_8U || (channels != 1 && channels != 3 && channels != 4)) {
+    throw std::invalid_argument("VisionPipeline: expected an 8-bit BGR, BGRA or grey image");
   }
-  if (image.channels() == 3) {
-    cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
-  } else {
+  if (channels == 1) {
     image.copyTo(gray_);
+  } else {
+    cv::cvtColor(image, gray_, channels == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
   }
   if (timer) timer->Lap(VisionStage::kNoise);
   std::optional<PanelDetection> d = detector_.Detect(gray_, prior_X_CP, timer);
@@ -87,13 +88,29 @@ CameraPipeline::CameraPipeline(const Scenario& scenario, const cv::Mat& template
 std::optional<PanelDetection> CameraPipeline::Process(const SceneState& scene,
                                                       const std::optional<Pose3>& prior_X_CP) {
   StageTimer timer(&clock_, &timings_);
-  renderer_.Render(scene).copyTo(frame_);
+  bgra_ = renderer_.RenderBgra(scene);
+  // Without noise, vision reads the renderer's buffer as it is (grey straight from BGRA: the
+  // same values as through BGR) and the BGR frame is made only if someone asks for it.
+  frame_ready_ = noise_.enabled();
+  if (frame_ready_) cv::cvtColor(bgra_, frame_, cv::COLOR_BGRA2BGR);
   timer.Lap(VisionStage::kRender);
-  noise_.Apply(&frame_);
+  if (frame_ready_) noise_.Apply(&frame_);
   occluders_ = ArmOccluders(arm_, camera_, scene.q_arm);
-  std::optional<PanelDetection> d = vision_.Analyze(frame_, prior_X_CP, &timer, occluders_);
+  std::optional<PanelDetection> d =
+      vision_.Analyze(frame_ready_ ? frame_ : bgra_, prior_X_CP, &timer, occluders_);
   ++timings_.frames;
+  const DetectorDiagnostics& diag = vision_.detector().diagnostics();
+  timings_.tracked_frames += diag.tracked ? 1 : 0;
+  timings_.full_frame_searches += diag.tracked ? 0 : 1;
   return d;
+}
+
+const cv::Mat& CameraPipeline::frame() {
+  if (!frame_ready_ && !bgra_.empty()) {
+    cv::cvtColor(bgra_, frame_, cv::COLOR_BGRA2BGR);
+    frame_ready_ = true;
+  }
+  return frame_;
 }
 
 }  // namespace valvesim

@@ -29,7 +29,7 @@ class VisionPipeline {
   VisionPipeline(const CameraParams& camera, const PanelParams& panel, const VisionParams& vision,
                  const cv::Mat& template_bgr);
 
-  /// `image`: BGR or grey, camera.width_px x camera.height_px (throws std::invalid_argument
+  /// `image`: BGR, BGRA or grey, camera.width_px x camera.height_px (throws std::invalid_argument
   /// otherwise). `prior_X_CP`: predicted panel pose for tracking (e.g. the EKF's), or nullopt.
   /// Returns the detection with valve_angle_rad filled, or nullopt if the panel is not seen.
   /// `occluders`: the robot's own parts in front of the camera (ArmOccluders), whose valves are
@@ -69,8 +69,9 @@ class CameraPipeline {
   /// Per-stage timing from now on (an empty function switches it off).
   void SetClock(SecondsClock clock) { clock_ = std::move(clock); }
   const VisionTimings& timings() const { return timings_; }
-  /// The last frame as the detector saw it (BGR, after noise).
-  const cv::Mat& frame() const { return frame_; }
+  /// The last frame as the detector saw it (BGR, after noise; converted from the renderer's
+  /// buffer on the first call after Process when there is no noise).
+  const cv::Mat& frame();
   const DetectorDiagnostics& diagnostics() const { return vision_.detector().diagnostics(); }
   Renderer& renderer() { return renderer_; }
 
@@ -81,8 +82,10 @@ class CameraPipeline {
   SecondsClock clock_;
   VisionTimings timings_;
   cv::Mat frame_;
-  ArmParams arm_;        // for ArmOccluders
-  CameraParams camera_;  // ... (the mount)
+  bool frame_ready_ = false;  // frame_ holds the last Process's frame
+  cv::Mat bgra_;              // header over the renderer's buffer (the last frame, no noise)
+  ArmParams arm_;             // for ArmOccluders
+  CameraParams camera_;       // ... (the mount)
   std::vector<Occluder> occluders_;
 };
 

@@ -21,10 +21,13 @@ inline constexpr int kNumVisionStages = 6;
 /// "render", "noise", "orb", "matching", "pose", "valves".
 const char* VisionStageName(VisionStage stage);
 
-/// Accumulated seconds per stage and the number of frames they cover.
+/// Accumulated seconds per stage and the number of frames they cover; of those frames, how
+/// many the tracking search (around the prior) answered, and how many needed the full frame.
 struct VisionTimings {
   std::array<double, kNumVisionStages> seconds{};
   std::int64_t frames = 0;
+  std::int64_t tracked_frames = 0;
+  std::int64_t full_frame_searches = 0;
   double total() const;
 };
 
