@@ -44,8 +44,8 @@ bool Accept(const Best2& b, double ratio, int max_distance) {
 // The matching loops are built twice (with and without the POPCNT instruction) and chosen at
 // load time, with Hamming inlined into each; the bit counts are the same either way.
 __attribute__((target_clones("popcnt", "default"))) void MatchAllLoop(
-    const std::vector<Descriptor256>& query, const std::vector<Descriptor256>& train,
-    double ratio, int max_distance, std::vector<DescriptorMatch>* out) {
+    const std::vector<Descriptor256>& query, const std::vector<Descriptor256>& train, double ratio,
+    int max_distance, std::vector<DescriptorMatch>* out) {
   out->clear();
   for (std::size_t q = 0; q < query.size(); ++q) {
     Best2 b;
@@ -76,7 +76,8 @@ void PackDescriptors(const cv::Mat& d, std::vector<Descriptor256>* out) {
   out->resize(static_cast<std::size_t>(d.rows));
   if (d.rows == 0) return;
   CV_Assert(d.type() == CV_8U && d.cols == 32);
-  for (int r = 0; r < d.rows; ++r) std::memcpy((*out)[static_cast<std::size_t>(r)].data(), d.ptr(r), 32);
+  for (int r = 0; r < d.rows; ++r)
+    std::memcpy((*out)[static_cast<std::size_t>(r)].data(), d.ptr(r), 32);
 }
 
 HammingMatcher::HammingMatcher(std::vector<Descriptor256> train,
@@ -108,7 +109,8 @@ HammingMatcher::HammingMatcher(std::vector<Descriptor256> train,
   order_.resize(xy_.size());
   std::vector<int> fill(cell_begin_.begin(), cell_begin_.end() - 1);
   for (std::size_t i = 0; i < xy_.size(); ++i) {
-    order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] = static_cast<int>(i);
+    order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] =
+        static_cast<int>(i);
   }
   // Copies in grid order, for contiguous scans in MatchGuided.
   grid_train_.resize(order_.size());
