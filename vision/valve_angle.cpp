@@ -119,6 +119,7 @@ std::optional<double> ValveAngleEstimator::EstimateOne(const cv::Mat& gray, cons
   const Eigen::Matrix3d Hinv = H.inverse();
   cv::Canny(gray(roi), edges_, vision_.canny_low, vision_.canny_high, 3, true);
   MaskAroundBar(X_CP, k, roi);
+  // 1 deg bins: the angle comes from the segments' end points, the bins only group them.
   cv::HoughLinesP(edges_, lines_, 1.0, kPi / 360.0, vision_.hough_threshold,
                   0.8 * vision_.min_line_fraction * bar_px, 3.0);
   const Eigen::Vector2d c = panel_.valves[static_cast<std::size_t>(k)].position_P_m;
@@ -152,8 +153,7 @@ std::optional<double> ValveAngleEstimator::EstimateOne(const cv::Mat& gray, cons
   if (std::hypot(sx, sy) < 0.9 * sw) return std::nullopt;
   const double theta = 0.5 * std::atan2(sy, sx);
   // A bar must be there: contrast along the found line, across its best sideways offset.
-  double t = theta;
-  if (RefineByContrast(gray, H, c, &t) < kMinBarContrast) return std::nullopt;
+  if (BestBarContrast(gray, H, c, theta) < kMinBarContrast) return std::nullopt;
   return FoldHalfTurn(theta);
 }
 
@@ -202,41 +202,23 @@ double ValveAngleEstimator::BarContrast(const cv::Mat& gray, const Eigen::Matrix
   return count > 0 ? std::abs(side - centre) / count : 0.0;
 }
 
-double ValveAngleEstimator::RefineByContrast(const cv::Mat& gray, const Eigen::Matrix3d& H,
-                                             const Eigen::Vector2d& c, double* theta) const {
-  // The predicted centre is only as good as the pose (a few mm), so the bar's line is searched
-  // over +-6 deg (0.5 deg steps) and sideways offsets within max_line_offset_m (quarter
-  // diameters); a parabola through the best angle and its neighbours gives the sub-step peak.
-  const double step = DegToRad(0.5);
+double ValveAngleEstimator::BestBarContrast(const cv::Mat& gray, const Eigen::Matrix3d& H,
+                                            const Eigen::Vector2d& c, double theta) const {
+  // The predicted centre is only as good as the pose (a few mm) and the found line as good as
+  // its pixels, so the bar is looked for over +-6 deg (2 deg steps: at the bar's ends that is
+  // 1.6 mm sideways, a twelfth of its diameter) and sideways offsets within max_line_offset_m
+  // (quarter diameters); the best contrast counts.
+  const double step = DegToRad(2.0);
   const double dstep = panel_.crossbar_diameter_m / 4.0;
   const int no = static_cast<int>(vision_.max_line_offset_m / dstep);
-  std::array<double, 25> best_s{};
-  double best = -1.0;
+  double best = 0.0;
   for (int j = -no; j <= no; ++j) {
-    std::array<double, 25> s{};
-    double top = -1.0;
-    for (int i = 0; i < 25; ++i) {
-      const double t = *theta + (i - 12) * step;
+    for (int i = -3; i <= 3; ++i) {
+      const double t = theta + i * step;
       const Eigen::Vector2d n(-std::sin(t), std::cos(t));
-      s[static_cast<std::size_t>(i)] = BarContrast(gray, H, c + j * dstep * n, t);
-      top = std::max(top, s[static_cast<std::size_t>(i)]);
-    }
-    if (top > best) {
-      best = top;
-      best_s = s;
+      best = std::max(best, BarContrast(gray, H, c + j * dstep * n, t));
     }
   }
-  const auto arg =
-      static_cast<int>(std::max_element(best_s.begin(), best_s.end()) - best_s.begin());
-  double delta = 0.0;
-  if (arg > 0 && arg < 24) {
-    const double a = best_s[static_cast<std::size_t>(arg - 1)];
-    const double b = best_s[static_cast<std::size_t>(arg)];
-    const double d = best_s[static_cast<std::size_t>(arg + 1)];
-    const double den = a - 2 * b + d;
-    if (den < 0.0) delta = 0.5 * (a - d) / den;
-  }
-  *theta += (arg - 12 + delta) * step;
   return best;
 }
 
