@@ -21,7 +21,7 @@ struct VisionParams {
   // --- Matching and homography. ---
   double ratio = 0.8;                  // Lowe ratio test on Hamming distances
   int max_hamming = 80;                // reject matches with a larger distance (of 256 bits)
-  double guided_radius_m = 0.10;       // tracking: search radius on the face around the prior
+  double guided_radius_px = 40.0;      // tracking: search radius around the prior's prediction
   double roi_margin = 0.25;            // tracking: ROI = predicted panel box grown by this fraction
   int min_inliers = 25;
   double ransac_threshold_px = 3.0;
@@ -60,8 +60,10 @@ struct VisionParams {
     a->Visit("ratio", &ratio,
              {.doc = "ratio test: best / second-best Hamming distance below this", .min = 0.1, .max = 1.0});
     a->Visit("max_hamming", &max_hamming, {.doc = "largest accepted Hamming distance", .min = 1, .max = 256});
-    a->Visit("guided_radius_m", &guided_radius_m,
-             {.doc = "tracking: match search radius on the face around the prior, m", .min = 0.001});
+    a->Visit("guided_radius_px", &guided_radius_px,
+             {.doc = "tracking: match search radius around where the prior puts a feature, px "
+                     "(applied on the face at the panel's distance)",
+              .min = 1.0});
     a->Visit("roi_margin", &roi_margin,
              {.doc = "tracking: region of interest = predicted panel box grown by this fraction",
               .min = 0.0, .max = 5.0});

@@ -12,6 +12,7 @@ namespace valvesim {
 namespace {
 
 constexpr int kTemplatePad = 32;  // so ORB's edge threshold keeps features near the face edge
+constexpr double kGuidedGridCell_m = 0.04;  // the matcher's grid on the face, for guided search
 
 cv::Ptr<cv::ORB> MakeOrb(int features, const VisionParams& v, int levels) {
   return cv::ORB::create(features, static_cast<float>(v.orb_scale_factor), levels, 31, 0, 2,
@@ -52,7 +53,8 @@ DetectorTemplate BuildTemplate(const CameraParams& camera, const PanelParams& pa
                      cv::BORDER_CONSTANT, cv::Scalar(70));
   std::vector<cv::KeyPoint> kps;
   cv::Mat desc;
-  MakeOrb(v.template_features, v, v.template_levels)->detectAndCompute(padded, cv::noArray(), kps, desc);
+  MakeOrb(v.template_features, v, v.template_levels)
+      ->detectAndCompute(padded, cv::noArray(), kps, desc);
   DetectorTemplate t;
   std::vector<Descriptor256> all;
   PackDescriptors(desc, &all);
@@ -73,7 +75,7 @@ DetectorTemplate BuildTemplate(const CameraParams& camera, const PanelParams& pa
 HammingMatcher MakeMatcher(const CameraParams& c, const PanelParams& p, const VisionParams& v,
                            const cv::Mat& img) {
   DetectorTemplate t = BuildTemplate(c, p, v, img);
-  return HammingMatcher(std::move(t.descriptors), std::move(t.xy_P_m), v.guided_radius_m);
+  return HammingMatcher(std::move(t.descriptors), std::move(t.xy_P_m), kGuidedGridCell_m);
 }
 
 double Cross(const cv::Point2d& a, const cv::Point2d& b, const cv::Point2d& c) {
@@ -153,8 +155,11 @@ std::optional<PanelDetection> PanelDetector::Attempt(const cv::Mat& gray,
       predicted_[i] = q.z() > 0.0 ? Eigen::Vector2d(q.x() / q.z(), q.y() / q.z())
                                   : Eigen::Vector2d::Constant(std::nan(""));
     }
-    matcher_.MatchGuided(packed_, predicted_, vision_.guided_radius_m, vision_.ratio,
-                         vision_.max_hamming, &matches_);
+    // The prior's error shows as a shift in the image (a few px per cm or degree): the search
+    // radius is set in pixels and applied on the face at the panel's distance.
+    const double radius_m = vision_.guided_radius_px * prior->translation().norm() / camera_.fx_px;
+    matcher_.MatchGuided(packed_, predicted_, radius_m, vision_.ratio, vision_.max_hamming,
+                         &matches_);
   } else {
     matcher_.MatchAll(packed_, vision_.ratio, vision_.max_hamming, &matches_);
   }
