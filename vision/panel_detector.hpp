@@ -89,6 +89,20 @@ class PanelDetector {
   DetectorDiagnostics diag_;
 };
 
+/// Sum of squared reprojection residuals (px^2) of the face points p_P_m against uv_px at X_CP.
+double SquaredReprojection(const Pose3& X_CP, const CameraParams& camera,
+                           const std::vector<cv::Point3d>& p_P_m,
+                           const std::vector<cv::Point2d>& uv_px);
+
+/// Least-squares pose from X_CP0 (e.g. IPPE's): Gauss-Newton on the reprojection residuals of
+/// all correspondences, with the perturbation of PoseCovariance (q = exp(dtheta) R p + t + dp);
+/// a step that does not lower the cost is halved (at most 5 times) and the search stops after
+/// max_iterations or a step below 1e-10 (m, rad). Requires >= 4 points; never returns a pose
+/// with a larger cost than X_CP0.
+Pose3 RefinePose(const Pose3& X_CP0, const CameraParams& camera,
+                 const std::vector<cv::Point3d>& p_P_m, const std::vector<cv::Point2d>& uv_px,
+                 int max_iterations = 10);
+
 /// 6x6 covariance of (dp_CP_C, dtheta_C) from inlier correspondences at pose X_CP, as in the
 /// header comment: k * max(s^2, floor^2) * (J^T J)^-1. Also returns the RMS residual in px.
 /// Requires >= 4 points.
