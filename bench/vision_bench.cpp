@@ -1,13 +1,17 @@
 // Per-frame cost of the camera pipeline, split into render, noise/grey, ORB, matching,
 // homography + PnP, and valve angles, at 640x480 and 320x240, on one thread (OpenCV and
-// llvmpipe), for acquisition (no prior) and tracking (prior = last detection). Prints the
-// per-stage mean CPU ms after Google Benchmark's own (wall and CPU) timing.
+// llvmpipe), for acquisition (no prior) and tracking (prior = last detection), over two scene
+// sets: the approach (an orbit 1.0-1.8 m away, arm folded) and the intervention (hovering
+// where the nominal grasp is reached, 0.75 m from the panel that fills the frame, swaying a
+// few cm, the arm reaching in front of it), where a run spends most of its frames. Prints
+// the per-stage mean CPU ms after Google Benchmark's own (wall and CPU) timing.
 #include <benchmark/benchmark.h>
 
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 
+#include "core/arm_ik.hpp"
 #include "core/rng.hpp"
 #include "vision/camera_pipeline.hpp"
 
@@ -60,13 +64,38 @@ std::vector<SceneState> Orbit(const Scenario& s, int n) {
   return scenes;
 }
 
+// Hovering at the nominal grasp of valve 1, swaying +-3 cm and +-2 deg, the arm going from
+// folded to the grasp and back.
+std::vector<SceneState> Intervention(const Scenario& s, int n) {
+  const int valve = 1;
+  const Pose3 X_WB0 = NominalHoverX_WB(s.arm, s.panel, valve);
+  const ArmJoints folded(1.54, -0.1, 0.645, 0.0);
+  const ArmJoints grasp = NominalGraspJoints(0.0);
+  std::vector<SceneState> scenes;
+  for (int i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    const Vec3 sway(0.03 * std::sin(2 * kPi * t), 0.03 * std::sin(4 * kPi * t),
+                    0.02 * std::cos(2 * kPi * t));
+    const Mat3 yaw =
+        Eigen::AngleAxisd(DegToRad(2.0) * std::sin(6 * kPi * t), Vec3::UnitZ()).toRotationMatrix();
+    SceneState scene;
+    scene.X_WB = MakePose(X_WB0.linear() * yaw, X_WB0.translation() + sway);
+    const double reach = 0.5 - 0.5 * std::cos(2 * kPi * t);  // 0 -> 1 -> 0
+    scene.q_arm = folded + reach * (grasp - folded);
+    scene.valve_angle_rad = {0.3, 0.0, 2.0, 2.8};
+    scenes.push_back(scene);
+  }
+  return scenes;
+}
+
 void Pipeline(benchmark::State& state) {
   const int width = static_cast<int>(state.range(0));
   const bool tracking = state.range(1) != 0;
+  const bool intervention = state.range(2) != 0;
   const Scenario s = BenchScenario(width);
   CameraPipeline pipe(s);
   pipe.SetClock(Now);
-  const std::vector<SceneState> scenes = Orbit(s, 100);
+  const std::vector<SceneState> scenes = intervention ? Intervention(s, 100) : Orbit(s, 100);
   std::optional<Pose3> prior;
   std::size_t i = 0;
   int detected = 0, frames = 0;
@@ -77,8 +106,9 @@ void Pipeline(benchmark::State& state) {
     ++frames;
   }
   const VisionTimings& t = pipe.timings();
-  std::printf("\n%dx%d %s: detected %d/%d;", s.camera.width_px, s.camera.height_px,
-              tracking ? "tracking" : "acquisition", detected, frames);
+  std::printf("\n%dx%d %s %s: detected %d/%d;", s.camera.width_px, s.camera.height_px,
+              intervention ? "intervention" : "approach", tracking ? "tracking" : "acquisition",
+              detected, frames);
   for (int k = 0; k < kNumVisionStages; ++k) {
     std::printf(" %s %.3f ms", VisionStageName(static_cast<VisionStage>(k)),
                 1e3 * t.seconds[static_cast<std::size_t>(k)] / t.frames);
@@ -87,8 +117,11 @@ void Pipeline(benchmark::State& state) {
   state.counters["detected"] = static_cast<double>(detected) / frames;
 }
 
-BENCHMARK(Pipeline)->Args({640, 0})->Args({640, 1})->Args({320, 0})->Args({320, 1})
-    ->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK(Pipeline)
+    ->ArgNames({"width", "tracking", "intervention"})
+    ->ArgsProduct({{640, 320}, {0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(200);
 
 }  // namespace
 }  // namespace valvesim
