@@ -108,8 +108,10 @@ struct PilotParams {
   double settle_rate_deg_s = 1.0;       // ... and this
   double pregrasp_tolerance_m = 0.005;  // good enough at the pre-grasp to start aligning
   // Good enough: well inside the gripper's tolerances, and no tighter than the arm on a
-  // floating vehicle can hold (its passive roll and pitch sway the approach by 1-2 deg).
-  double align_tolerance_deg = 2.0;     // good enough to insert / to stop
+  // floating vehicle can hold (its passive roll and pitch sway the approach by 1-2 deg). The
+  // pilot sees the scene late (reaction_*_s), so what it accepts is tighter than the 2 deg
+  // the grasp must meet: at 2 deg, grasps ended up to 2.4 deg off.
+  double align_tolerance_deg = 1.5;     // good enough to insert / to stop
   double position_tolerance_m = 0.004;  // good enough at the grasp
   double dwell_s = 1.0;                 // held within tolerance that long: done
   double timeout_s = 150.0;             // gives up (not done successfully)

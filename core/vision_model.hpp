@@ -15,7 +15,8 @@ struct VisionParams {
   int template_levels = 10;
   // --- ORB on each frame. ---
   int frame_features = 700;
-  int frame_levels = 3;
+  int frame_levels = 3;                // acquisition (no prior)
+  int tracking_levels = 1;             // tracking (a prior to search around)
   double orb_scale_factor = 1.2;
   int fast_threshold = 12;
   // --- Matching and homography. ---
@@ -53,7 +54,11 @@ struct VisionParams {
     a->Visit("frame_features", &frame_features,
              {.doc = "ORB features per frame", .min = 50, .max = 20000});
     a->Visit("frame_levels", &frame_levels,
-             {.doc = "ORB pyramid levels on the frame", .min = 1, .max = 16});
+             {.doc = "ORB pyramid levels on the frame, searching it whole (no prior)", .min = 1,
+              .max = 16});
+    a->Visit("tracking_levels", &tracking_levels,
+             {.doc = "ORB pyramid levels on the frame when tracking (searching around a prior)",
+              .min = 1, .max = 16});
     a->Visit("orb_scale_factor", &orb_scale_factor,
              {.doc = "ORB pyramid scale step", .min = 1.05, .max = 2.0});
     a->Visit("fast_threshold", &fast_threshold, {.doc = "FAST corner threshold", .min = 1, .max = 100});

@@ -90,6 +90,7 @@ PanelDetector::PanelDetector(const CameraParams& camera, const PanelParams& pane
       panel_(panel),
       vision_(vision),
       frame_orb_(MakeOrb(vision.frame_features, vision, vision.frame_levels)),
+      tracking_orb_(MakeOrb(vision.frame_features, vision, vision.tracking_levels)),
       matcher_(MakeMatcher(camera, panel, vision, template_bgr)) {
   K_ = (cv::Mat_<double>(3, 3) << camera.fx_px, 0, camera.cx_px, 0, camera.fy_px, camera.cy_px, 0,
         0, 1);
@@ -144,7 +145,7 @@ std::optional<PanelDetection> PanelDetector::Attempt(const cv::Mat& gray,
     }
   }
   diag_.roi = roi;
-  ExtractFrameFeatures(gray, roi);
+  ExtractFrameFeatures(gray, roi, prior.has_value());
   if (timer) timer->Lap(VisionStage::kOrb);
   PackDescriptors(descriptors_, &packed_);
   if (prior) {
@@ -180,8 +181,10 @@ std::optional<PanelDetection> PanelDetector::Attempt(const cv::Mat& gray,
   return result;
 }
 
-void PanelDetector::ExtractFrameFeatures(const cv::Mat& gray, const cv::Rect& roi) {
-  frame_orb_->detectAndCompute(gray(roi), cv::noArray(), keypoints_, descriptors_);
+void PanelDetector::ExtractFrameFeatures(const cv::Mat& gray, const cv::Rect& roi, bool tracking) {
+  // With a prior the guided search pairs features by position, and the template's own pyramid
+  // covers the panel's scale: the frame's full-resolution level is enough (half the cost).
+  (tracking ? tracking_orb_ : frame_orb_)->detectAndCompute(gray(roi), cv::noArray(), keypoints_, descriptors_);
   for (auto& k : keypoints_) {
     k.pt.x += static_cast<float>(roi.x);
     k.pt.y += static_cast<float>(roi.y);

@@ -65,7 +65,7 @@ class PanelDetector {
  private:
   std::optional<PanelDetection> Attempt(const cv::Mat& gray, const std::optional<Pose3>& prior,
                                         StageTimer* timer);
-  void ExtractFrameFeatures(const cv::Mat& gray, const cv::Rect& roi);
+  void ExtractFrameFeatures(const cv::Mat& gray, const cv::Rect& roi, bool tracking);
   bool FitHomography(cv::Mat* H);
   bool PlausibleHomography(const cv::Mat& H) const;
   std::optional<PanelDetection> EstimatePose(const cv::Mat& H);
@@ -74,7 +74,8 @@ class PanelDetector {
   PanelParams panel_;
   VisionParams vision_;
   cv::Mat K_;
-  cv::Ptr<cv::ORB> frame_orb_;
+  cv::Ptr<cv::ORB> frame_orb_;     // acquisition: vision.frame_levels
+  cv::Ptr<cv::ORB> tracking_orb_;  // tracking: vision.tracking_levels
   HammingMatcher matcher_;
   // Per-frame buffers, reused.
   std::vector<cv::KeyPoint> keypoints_;
