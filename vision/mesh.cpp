@@ -20,7 +20,7 @@ void Quad(Mesh* m, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, c
 
 }  // namespace
 
-void AppendBox(Mesh* mesh, const Pose3& X, const Vec3& size_m) {
+void AppendBox(Mesh* mesh, const Pose3& X, const Vec3& size_m, bool with_minus_z) {
   const Vec3 h = size_m / 2.0;
   auto P = [&](double sx, double sy, double sz) {
     return Vec3(X * Vec3(sx * h.x(), sy * h.y(), sz * h.z()));
@@ -31,7 +31,7 @@ void AppendBox(Mesh* mesh, const Pose3& X, const Vec3& size_m) {
   Quad(mesh, P(-1, 1, -1), P(-1, 1, 1), P(1, 1, 1), P(1, 1, -1), R.col(1));
   Quad(mesh, P(-1, -1, -1), P(1, -1, -1), P(1, -1, 1), P(-1, -1, 1), -R.col(1));
   Quad(mesh, P(-1, -1, 1), P(1, -1, 1), P(1, 1, 1), P(-1, 1, 1), R.col(2));
-  Quad(mesh, P(-1, -1, -1), P(-1, 1, -1), P(1, 1, -1), P(1, -1, -1), -R.col(2));
+  if (with_minus_z) Quad(mesh, P(-1, -1, -1), P(-1, 1, -1), P(1, 1, -1), P(1, -1, -1), -R.col(2));
 }
 
 void AppendBar(Mesh* mesh, const Vec3& a_M, const Vec3& b_M, double width_m) {

@@ -21,7 +21,9 @@ struct Mesh {
 };
 
 /// Box of `size_m` (x, y, z extents) centred at X_MBox's origin, axes along X_MBox's.
-void AppendBox(Mesh* mesh, const Pose3& X_MBox, const Vec3& size_m);
+/// Without its -z face when !with_minus_z (a face another surface always covers: nothing to
+/// rasterise).
+void AppendBox(Mesh* mesh, const Pose3& X_MBox, const Vec3& size_m, bool with_minus_z = true);
 
 /// Box of square cross-section `width_m` from point a to point b (in M); nothing if a == b.
 void AppendBar(Mesh* mesh, const Vec3& a_M, const Vec3& b_M, double width_m);

@@ -45,9 +45,10 @@ void AddPanel(const Scenario& s, std::vector<SceneObject>* out) {
                    std::max(1, static_cast<int>(std::ceil(p.height_m / 0.05))));
   out->push_back(std::move(face));
   SceneObject body = Object(Anchor::kPanel, 0, kPanelBody);
-  // 1 mm behind the textured face, so the two never fight for depth.
+  // 1 mm behind the textured face, so the two never fight for depth; its front, always behind
+  // the face, is left out.
   AppendBox(&body.mesh, MakePose(Mat3::Identity(), Vec3(0, 0, p.depth_m / 2 + 0.001)),
-            Vec3(p.width_m, p.height_m, p.depth_m - 0.002));
+            Vec3(p.width_m, p.height_m, p.depth_m - 0.002), false);
   const double post_top = p.height_m / 2;
   const double post_len = s.camera.seabed_depth_m - (p.position_W_m.z() + post_top);
   if (post_len > 0.0) {

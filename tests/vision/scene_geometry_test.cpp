@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "vision/vision_test_support.hpp"
 
 namespace valvesim {
@@ -33,6 +35,33 @@ TEST(SceneGeometry, EveryTriangleIsCounterClockwiseSeenFromItsNormal) {
     }
   }
   EXPECT_GT(triangles, 500);
+}
+
+TEST(SceneGeometry, TheFaceIsAGridWhoseTextureFollowsThePosition) {
+  // Lit per vertex, the face needs cells a few cm wide; the texture must still map linearly.
+  const Scenario s = VisionScenario();
+  for (const SceneObject& o : BuildSceneObjects(s)) {
+    if (o.material != Material::kPanelTexture) continue;
+    const Mesh& m = o.mesh;
+    EXPECT_GE(m.indices.size() / 6, static_cast<std::size_t>(std::floor(s.panel.width_m / 0.05) *
+                                                             std::floor(s.panel.height_m / 0.05)));
+    for (const MeshVertex& v : m.vertices) {
+      EXPECT_NEAR(v.uv[0], (v.p_M[0] + s.panel.width_m / 2) / s.panel.width_m, 1e-6);
+      EXPECT_NEAR(v.uv[1], (v.p_M[1] + s.panel.height_m / 2) / s.panel.height_m, 1e-6);
+      EXPECT_EQ(v.p_M[2], 0.0f);
+    }
+    return;
+  }
+  FAIL() << "no textured face";
+}
+
+TEST(SceneGeometry, ABoxCanLeaveOutItsMinusZFace) {
+  Mesh closed, open;
+  AppendBox(&closed, Pose3::Identity(), Vec3(0.8, 0.5, 0.1));
+  AppendBox(&open, Pose3::Identity(), Vec3(0.8, 0.5, 0.1), false);
+  EXPECT_EQ(closed.indices.size(), 36u);
+  EXPECT_EQ(open.indices.size(), 30u);
+  for (const MeshVertex& v : open.vertices) EXPECT_NE(N(v).z(), -1.0f);
 }
 
 }  // namespace
