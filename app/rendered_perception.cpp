@@ -1,8 +1,7 @@
 #include "app/rendered_perception.hpp"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <cstdio>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <vector>
 
@@ -26,11 +25,14 @@ void RenderedPerception::MeasureWith(WallClock* clock) {
 
 bool RenderedPerception::Observe(const SceneState& scene, const std::optional<Pose3>& prior_X_CP,
                                  PanelDetection* out) {
-  const std::optional<PanelDetection> detection = pipeline_.Process(scene, prior_X_CP);
+  detection_ = pipeline_.Process(scene, prior_X_CP);
+  const std::optional<PanelDetection>& detection = detection_;
   if (save_every_ > 0 && frame_index_ % save_every_ == 0) {
-    const cv::Mat annotated = DrawDetection(pipeline_.frame(), detection, scenario_.camera, scenario_.panel);
+    const cv::Mat annotated =
+        DrawDetection(pipeline_.frame(), detection, scenario_.camera, scenario_.panel);
     std::vector<unsigned char> png;
-    if (!cv::imencode(".png", annotated, png)) throw std::runtime_error("cannot encode a frame as PNG");
+    if (!cv::imencode(".png", annotated, png))
+      throw std::runtime_error("cannot encode a frame as PNG");
     char name[32];
     std::snprintf(name, sizeof(name), "frame_%06lld.png", static_cast<long long>(frame_index_));
     WriteFileAtomic(frames_dir_ / name,

@@ -24,12 +24,19 @@ class RenderedPerception final : public Perception {
   void MeasureWith(WallClock* clock);
   const VisionTimings& timings() const { return pipeline_.timings(); }
 
+  /// The last frame observed (BGR, as vision saw it) and what was detected in it; frames()
+  /// counts them (0: none yet, frame() is then empty).
+  const cv::Mat& frame() { return pipeline_.frame(); }
+  const std::optional<PanelDetection>& detection() const { return detection_; }
+  std::int64_t frames() const { return frame_index_; }
+
  private:
   const Scenario& scenario_;
   CameraPipeline pipeline_;
   std::filesystem::path frames_dir_;
   int save_every_;
   std::int64_t frame_index_ = 0;
+  std::optional<PanelDetection> detection_;
 };
 
 }  // namespace valvesim

@@ -25,8 +25,11 @@ struct RenderOptions {
   std::vector<std::string> overrides;  // --set path=value
   bool annotate = false;               // run the detector and draw its result on the frame
 };
-/// Steps the scenario's simulation to `at_s`, renders the camera view (with the scenario's
-/// image noise and blur) and writes it as PNG.
+/// Plays the episode `valvesim run` would (same model, perception, seed) up to `at_s` and
+/// writes the camera's last frame there (with the scenario's image noise and blur; with the
+/// detection of that moment drawn if annotate) as PNG: the frame `run` saves for that camera
+/// tick. Before the first tick, or with camera.mode other than "render", the scene at `at_s`
+/// rendered afresh.
 int RenderCommand(const RenderOptions& options, std::ostream& out);
 
 struct DetectOptions {
