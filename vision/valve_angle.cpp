@@ -153,7 +153,12 @@ std::optional<double> ValveAngleEstimator::EstimateOne(const cv::Mat& gray, cons
   if (std::hypot(sx, sy) < 0.9 * sw) return std::nullopt;
   const double theta = 0.5 * std::atan2(sy, sx);
   // A bar must be there: contrast along the found line, across its best sideways offset.
-  if (BestBarContrast(gray, H, c, theta) < kMinBarContrast) return std::nullopt;
+  const double contrast = BestBarContrast(gray, H, c, theta);
+  if (contrast < kMinBarContrast) return std::nullopt;
+  // ... and none stronger in another direction: then the lines found were something
+  // else (a dial's rim, seen through the bar's plane, passes near its centre when the bar is
+  // short in the image) and the angle is unknown rather than wrong.
+  if (StrongerBarElsewhere(gray, H, c, theta, contrast)) return std::nullopt;
   return FoldHalfTurn(theta);
 }
 
@@ -200,6 +205,22 @@ double ValveAngleEstimator::BarContrast(const cv::Mat& gray, const Eigen::Matrix
     ++count;
   }
   return count > 0 ? std::abs(side - centre) / count : 0.0;
+}
+
+bool ValveAngleEstimator::StrongerBarElsewhere(const cv::Mat& gray, const Eigen::Matrix3d& H,
+                                               const Eigen::Vector2d& c, double theta,
+                                               double contrast) const {
+  // 10 deg steps (at the bar's ends 4 mm sideways, within its radius), away from theta.
+  const double dstep = panel_.crossbar_diameter_m / 4.0;
+  for (int a = 0; a < 18; ++a) {
+    const double t = DegToRad(10.0 * a);
+    if (HalfTurnDistance(t, theta) < DegToRad(20.0)) continue;
+    const Eigen::Vector2d n(-std::sin(t), std::cos(t));
+    for (int j = -1; j <= 1; ++j) {
+      if (BarContrast(gray, H, c + j * dstep * n, t) > contrast) return true;
+    }
+  }
+  return false;
 }
 
 double ValveAngleEstimator::BestBarContrast(const cv::Mat& gray, const Eigen::Matrix3d& H,

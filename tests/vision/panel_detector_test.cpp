@@ -85,6 +85,9 @@ TEST_F(PanelDetectorTest, AccurateOverRandomPosesInTheWorkingRange) {
   EXPECT_LE(Max(st.pos_m), 0.04);
   EXPECT_LE(Median(st.rot_deg), 1.0);
   EXPECT_LE(Median(st.valve_deg), 2.0);
+  // A reading is right or unknown: none wildly wrong (a dial's rim taken for the bar was 80-90
+  // deg off before the estimator checked that no other direction shows a stronger bar).
+  EXPECT_LE(Max(st.valve_deg), 15.0);
 }
 
 TEST_F(PanelDetectorTest, TrackingWithAPriorIsAsAccurate) {
@@ -111,6 +114,7 @@ TEST_F(PanelDetectorTest, TrackingWithAPriorIsAsAccurate) {
   EXPECT_LE(Median(st.pos_m), 0.01);
   EXPECT_LE(Max(st.pos_m), 0.04);
   EXPECT_LE(Median(st.rot_deg), 1.0);
+  EXPECT_LE(Max(st.valve_deg), 15.0);
 }
 
 TEST_F(PanelDetectorTest, NoDetectionWithoutThePanel) {
@@ -195,6 +199,7 @@ TEST_F(PanelDetectorTest, RobustToNoiseBlurAndTheArmInFront) {
   EXPECT_GE(st.detected, 24);
   EXPECT_LE(Median(st.pos_m), 0.02);
   EXPECT_LE(Max(st.pos_m), 0.06);
+  EXPECT_LE(Max(st.valve_deg), 15.0);
 }
 
 TEST_F(PanelDetectorTest, SameFrameSameDetection) {
