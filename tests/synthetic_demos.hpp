@@ -4,6 +4,7 @@
 // little differently. Written as real demonstration CSV files and learned by the real learner.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "core/demonstration.hpp"
 #include "core/scenario.hpp"
 #include "scenarios/demonstration_io.hpp"
+#include "scenarios/scenario_io.hpp"
 
 namespace valvesim::testing {
 
@@ -21,7 +23,8 @@ inline Pose3 InitialX_VE(const Scenario& s) {
                                               DegToRad(s.vehicle.initial_rpy_deg.z())),
                               s.vehicle.initial_position_W_m);
   const ValveParams& v = s.panel.valves[static_cast<std::size_t>(s.task.valve_index)];
-  const Pose3 X_WV = s.panel.X_WP() * s.panel.X_PV(s.task.valve_index, DegToRad(v.initial_angle_deg));
+  const Pose3 X_WV =
+      s.panel.X_WP() * s.panel.X_PV(s.task.valve_index, DegToRad(v.initial_angle_deg));
   return X_WV.inverse() * X_WB * X_BE(s.arm, InitialJoints(s.arm));
 }
 
@@ -59,8 +62,8 @@ inline Demonstration SyntheticDemo(const Pose3& X_VE0, int k, int n, double dura
 }
 
 /// Writes n synthetic demonstrations into dir; returns their paths.
-inline std::vector<std::string> WriteSyntheticDemos(const Scenario& s, const std::filesystem::path& dir,
-                                                    int n = 4) {
+inline std::vector<std::string> WriteSyntheticDemos(const Scenario& s,
+                                                    const std::filesystem::path& dir, int n = 4) {
   std::vector<std::string> files;
   const Pose3 X_VE0 = InitialX_VE(s);
   for (int k = 0; k < n; ++k) {
@@ -69,6 +72,20 @@ inline std::vector<std::string> WriteSyntheticDemos(const Scenario& s, const std
     files.push_back(path.string());
   }
   return files;
+}
+
+/// Writes dir/name: the scenario `base_json` learning from n synthetic demonstrations written
+/// beside it (from that scenario's own start; data_dir as in LoadOptions). Returns its path.
+inline std::filesystem::path WriteScenarioWithSyntheticDemos(
+    const std::filesystem::path& dir, const std::string& name, const std::string& base_json, int n,
+    const std::filesystem::path& data_dir) {
+  LoadOptions load;
+  load.data_dir = data_dir;
+  Json j = Json::parse(base_json);
+  j["demonstrations"]["files"] = WriteSyntheticDemos(LoadScenarioJson(j, name, dir, load), dir, n);
+  const auto path = dir / name;
+  std::ofstream(path, std::ios::binary) << j.dump();
+  return path;
 }
 
 }  // namespace valvesim::testing

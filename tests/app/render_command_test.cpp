@@ -19,14 +19,11 @@ using testing::TempDir;
 // Three seconds of the rendered loop, every camera frame saved, learning from two
 // demonstrations written beside the scenario.
 std::filesystem::path WriteRenderedScenario(const TempDir& dir) {
-  const char* base = R"({"name": "frames", "seed": 5, "sim": {"duration_s": 3.0},
-                         "output": {"save_frames_every": 1, "trajectory_csv": false}})";
-  LoadOptions load;
-  load.data_dir = testing::SourceDir();
-  const Scenario s = LoadScenarioFile(dir.Write("frames_base.json", base), load);
-  Json j = Json::parse(base);
-  j["demonstrations"]["files"] = testing::WriteSyntheticDemos(s, dir.path(), 2);
-  return dir.Write("frames.json", j.dump());
+  return testing::WriteScenarioWithSyntheticDemos(
+      dir.path(), "frames.json",
+      R"({"name": "frames", "seed": 5, "sim": {"duration_s": 3.0},
+          "output": {"save_frames_every": 1, "trajectory_csv": false}})",
+      2, testing::SourceDir());
 }
 
 std::string Render(const std::filesystem::path& scenario, double at_s,

@@ -26,16 +26,12 @@ const char* kShortScenario = R"({
 
 // A two-second scenario learning from demonstration files written beside it.
 std::filesystem::path WriteShortScenario(const TempDir& dir) {
-  LoadOptions load;
-  load.data_dir = testing::SourceDir();
-  const Scenario s = LoadScenarioFile(dir.Write("short_base.json", kShortScenario), load);
-  Json j = Json::parse(kShortScenario);
-  j["demonstrations"]["files"] = testing::WriteSyntheticDemos(s, dir.path(), 2);
-  return dir.Write("short.json", j.dump());
+  return testing::WriteScenarioWithSyntheticDemos(dir.path(), "short.json", kShortScenario, 2,
+                                                  testing::SourceDir());
 }
 
 int RunScenario(const std::filesystem::path& scenario, const std::filesystem::path& out,
-        std::vector<std::string> overrides = {}) {
+                std::vector<std::string> overrides = {}) {
   RunOptions o;
   o.scenario = scenario;
   o.out_dir = out;
@@ -59,11 +55,11 @@ TEST(RunCommand, WritesEveryOutput) {
   EXPECT_THAT(header, HasSubstr("x_WB_m,y_WB_m,z_WB_m"));
   EXPECT_THAT(header, HasSubstr("x_VE_V_des_m"));
   const Json metrics = Json::parse(ReadFile(dir / "out" / "metrics.json"));
-  for (const char* key : {"success", "outcome", "sim_time_s", "time_to_grasp_s",
-                          "grasp_position_error_m", "grasp_orientation_error_deg",
-                          "valve_turned_deg", "rms_to_demo_mean_m", "nav_position_rms_m",
-                          "detection_rate", "ik_fallbacks", "max_contact_impulse_Ns",
-                          "vehicle_excursion_m", "seed"}) {
+  for (const char* key :
+       {"success", "outcome", "sim_time_s", "time_to_grasp_s", "grasp_position_error_m",
+        "grasp_orientation_error_deg", "valve_turned_deg", "rms_to_demo_mean_m",
+        "nav_position_rms_m", "detection_rate", "ik_fallbacks", "max_contact_impulse_Ns",
+        "vehicle_excursion_m", "seed"}) {
     EXPECT_TRUE(metrics.contains(key)) << key;
   }
   EXPECT_EQ(metrics["seed"], 3);
@@ -78,8 +74,8 @@ TEST(RunCommand, TwoRunsAreByteIdenticalExceptTiming) {
   const auto scenario = WriteShortScenario(dir);
   RunScenario(scenario, dir / "a");
   RunScenario(scenario, dir / "b");
-  for (const char* name : {"scenario.resolved.json", "metrics.json", "trajectory.csv", "events.jsonl",
-                           "model.json"}) {
+  for (const char* name :
+       {"scenario.resolved.json", "metrics.json", "trajectory.csv", "events.jsonl", "model.json"}) {
     const std::string a = ReadFile(dir / "a" / name);
     EXPECT_FALSE(a.empty()) << name;
     EXPECT_EQ(a, ReadFile(dir / "b" / name)) << name << " differs between two identical runs";
@@ -119,7 +115,8 @@ TEST(RunCommand, ResolvedScenarioRunsToTheSameResult) {
   const auto scenario = WriteShortScenario(dir);
   RunScenario(scenario, dir / "first");
   RunScenario(dir / "first" / "scenario.resolved.json", dir / "second");
-  EXPECT_EQ(ReadFile(dir / "first" / "trajectory.csv"), ReadFile(dir / "second" / "trajectory.csv"));
+  EXPECT_EQ(ReadFile(dir / "first" / "trajectory.csv"),
+            ReadFile(dir / "second" / "trajectory.csv"));
 }
 
 }  // namespace
