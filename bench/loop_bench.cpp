@@ -57,9 +57,11 @@ void BM_PhysicsAndNavigationOnly(benchmark::State& state) {
   RunEpisodes(state, "off", EpisodeSpec::Mode::kPassive);
 }
 
-BENCHMARK(BM_ReproduceRendered)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_ReproduceDetectionModel)->Unit(benchmark::kSecond)->Iterations(3);
-BENCHMARK(BM_PhysicsAndNavigationOnly)->Unit(benchmark::kSecond)->Iterations(3);
+// Wall time: the rendered case's rasteriser runs on llvmpipe's own thread, which the main
+// thread's CPU time would leave out.
+BENCHMARK(BM_ReproduceRendered)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_ReproduceDetectionModel)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+BENCHMARK(BM_PhysicsAndNavigationOnly)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
 
 }  // namespace
 }  // namespace valvesim
