@@ -207,18 +207,27 @@ double ValveAngleEstimator::BarContrast(const cv::Mat& gray, const Eigen::Matrix
   return count > 0 ? std::abs(side - centre) / count : 0.0;
 }
 
+double ValveAngleEstimator::ContrastAcross(const cv::Mat& gray, const Eigen::Matrix3d& H,
+                                           const Eigen::Vector2d& c, double theta,
+                                           int offsets) const {
+  // Sideways offsets of a quarter diameter, up to `offsets` each way; the best contrast counts.
+  const double dstep = panel_.crossbar_diameter_m / 4.0;
+  const Eigen::Vector2d n(-std::sin(theta), std::cos(theta));
+  double best = 0.0;
+  for (int j = -offsets; j <= offsets; ++j) {
+    best = std::max(best, BarContrast(gray, H, c + j * dstep * n, theta));
+  }
+  return best;
+}
+
 bool ValveAngleEstimator::StrongerBarElsewhere(const cv::Mat& gray, const Eigen::Matrix3d& H,
                                                const Eigen::Vector2d& c, double theta,
                                                double contrast) const {
   // 10 deg steps (at the bar's ends 4 mm sideways, within its radius), away from theta.
-  const double dstep = panel_.crossbar_diameter_m / 4.0;
   for (int a = 0; a < 18; ++a) {
     const double t = DegToRad(10.0 * a);
     if (HalfTurnDistance(t, theta) < DegToRad(20.0)) continue;
-    const Eigen::Vector2d n(-std::sin(t), std::cos(t));
-    for (int j = -1; j <= 1; ++j) {
-      if (BarContrast(gray, H, c + j * dstep * n, t) > contrast) return true;
-    }
+    if (ContrastAcross(gray, H, c, t, 1) > contrast) return true;
   }
   return false;
 }
@@ -227,18 +236,12 @@ double ValveAngleEstimator::BestBarContrast(const cv::Mat& gray, const Eigen::Ma
                                             const Eigen::Vector2d& c, double theta) const {
   // The predicted centre is only as good as the pose (a few mm) and the found line as good as
   // its pixels, so the bar is looked for over +-6 deg (2 deg steps: at the bar's ends that is
-  // 1.6 mm sideways, a twelfth of its diameter) and sideways offsets within max_line_offset_m
-  // (quarter diameters); the best contrast counts.
-  const double step = DegToRad(2.0);
-  const double dstep = panel_.crossbar_diameter_m / 4.0;
-  const int no = static_cast<int>(vision_.max_line_offset_m / dstep);
+  // 1.6 mm sideways, a twelfth of its diameter) and sideways within max_line_offset_m.
+  const int offsets =
+      static_cast<int>(vision_.max_line_offset_m / (panel_.crossbar_diameter_m / 4.0));
   double best = 0.0;
-  for (int j = -no; j <= no; ++j) {
-    for (int i = -3; i <= 3; ++i) {
-      const double t = theta + i * step;
-      const Eigen::Vector2d n(-std::sin(t), std::cos(t));
-      best = std::max(best, BarContrast(gray, H, c + j * dstep * n, t));
-    }
+  for (int i = -3; i <= 3; ++i) {
+    best = std::max(best, ContrastAcross(gray, H, c, theta + i * DegToRad(2.0), offsets));
   }
   return best;
 }

@@ -55,6 +55,8 @@ class ValveAngleEstimator {
   void MaskAroundBar(const Pose3& X_CP, int k, const cv::Rect& roi);
   double BarContrast(const cv::Mat& gray, const Eigen::Matrix3d& H, const Eigen::Vector2d& c,
                      double theta) const;
+  double ContrastAcross(const cv::Mat& gray, const Eigen::Matrix3d& H, const Eigen::Vector2d& c,
+                        double theta, int offsets) const;
   bool StrongerBarElsewhere(const cv::Mat& gray, const Eigen::Matrix3d& H, const Eigen::Vector2d& c,
                             double theta, double contrast) const;
   double BestBarContrast(const cv::Mat& gray, const Eigen::Matrix3d& H, const Eigen::Vector2d& c,
