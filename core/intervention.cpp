@@ -25,6 +25,21 @@ const char* TaskPhaseName(TaskPhase phase) {
   return "?";
 }
 
+namespace {
+
+// Angle of the jaws (x_E) about z of the frame R_WR, rad in (-pi, pi].
+double JawAngleAbout(const Mat3& R_WR, const Mat3& R_WE) {
+  const Vec3 x_E_R = R_WR.transpose() * R_WE.col(0);
+  return std::atan2(x_E_R.y(), x_E_R.x());
+}
+
+// The turn ends once the valve, measured through the grasp, is this close to task.turn_deg
+// (a fraction of the tolerance the task is judged by) for kTurnSettle_s.
+constexpr double kTurnSettleFraction = 0.1;
+constexpr double kTurnSettle_s = 0.25;
+
+}  // namespace
+
 Pose3 PoseFromVec6(const Vec6& x) {
   return MakePose(RotationFromRpy(Vec3(x.tail<3>())), x.head<3>());
 }
@@ -84,7 +99,10 @@ const InterventionCommand& Intervention::Tick(const InterventionInputs& in, doub
   cmd_.has_controller = false;
   cmd_.has_desired = false;
   cmd_.gripper = GripperCommand::kNone;
-  if (in.X_WV) cmd_.X_VE = in.X_WV->inverse() * in.X_WB * X_BE(arm_, in.q);
+  if (in.X_WV) {
+    cmd_.X_VE = in.X_WV->inverse() * in.X_WB * X_BE(arm_, in.q);
+    X_WV_last_ = in.X_WV;
+  }
   switch (cmd_.phase) {
     case TaskPhase::kWaitForValve:
       WaitForValve(in);
@@ -222,8 +240,7 @@ void Intervention::Grasp(const InterventionInputs& in) {
       Enter(TaskPhase::kRelease, in.t_s);
       return;
     }
-    roll_command_rad_ = in.q[3];
-    roll_target_rad_ = in.q[3] + DegToRad(task_.turn_deg);
+    StartTurn(in);
     Enter(TaskPhase::kTurn, in.t_s);
   } else if (in.gripper == GripperState::kClosedEmpty) {
     Fail("grasp_failed", in.grasp_failure.empty() ? "the jaws closed on nothing" : in.grasp_failure,
@@ -233,25 +250,51 @@ void Intervention::Grasp(const InterventionInputs& in) {
   }
 }
 
+void Intervention::StartTurn(const InterventionInputs& in) {
+  roll_command_rad_ = in.q[3];
+  // The reference for the valve's angle: the valve frame as estimated at the grasp (its z is the
+  // stem); the jaws turn with the valve from here on.
+  R_WV_turn_ = X_WV_last_ ? Mat3(X_WV_last_->linear()) : Mat3(in.X_WB.linear());
+  jaw_angle_rad_ = JawAngleAbout(R_WV_turn_, in.X_WB.linear() * X_BE(arm_, in.q).linear());
+  turned_rad_ = 0.0;
+  turn_settled_since_s_ = -1.0;
+}
+
 void Intervention::Turn(const InterventionInputs& in, double dt_s) {
   Hold(in);
   if (in.gripper != GripperState::kGrasped) {
     Fail("grasp_lost", "the valve slipped out of the jaws while turning", in.t_s);
     return;
   }
+  // The valve's turn so far: the jaws hold it, so it is the jaws' turn about the stem, from the
+  // IMU orientation and the encoders (the vehicle rolls passively under the reaction torque).
+  const double jaw = JawAngleAbout(R_WV_turn_, in.X_WB.linear() * X_BE(arm_, in.q).linear());
+  turned_rad_ += WrapAngle(jaw - jaw_angle_rad_);
+  jaw_angle_rad_ = jaw;
+  cmd_.valve_turned_rad = turned_rad_;
+  const double remaining = DegToRad(task_.turn_deg) - turned_rad_;
+  // Closed on the valve: the wrist aims at where it is plus what the valve still lacks.
   const double step = task_.turn_rate_rad_s * dt_s;
-  roll_command_rad_ += std::clamp(roll_target_rad_ - roll_command_rad_, -step, step);
+  roll_command_rad_ += std::clamp(in.q[3] + remaining - roll_command_rad_, -step, step);
   cmd_.q_target = q_hold_;
   cmd_.q_target[3] = roll_command_rad_;
-  const double remaining = std::abs(roll_target_rad_ - in.q[3]);
-  if (remaining < DegToRad(task_.turn_tolerance_deg) / 2.0) {
-    cmd_.gripper = GripperCommand::kOpen;
-    Enter(TaskPhase::kRelease, in.t_s);
-    return;
+  if (std::abs(remaining) <= kTurnSettleFraction * DegToRad(task_.turn_tolerance_deg)) {
+    if (turn_settled_since_s_ < 0.0) turn_settled_since_s_ = in.t_s;
+    if (in.t_s - turn_settled_since_s_ >= kTurnSettle_s) {
+      cmd_.gripper = GripperCommand::kOpen;
+      Enter(TaskPhase::kRelease, in.t_s);
+      return;
+    }
+  } else {
+    turn_settled_since_s_ = -1.0;
   }
   const double expected_s = std::abs(DegToRad(task_.turn_deg)) / task_.turn_rate_rad_s;
   if (in.t_s - phase_start_s_ > expected_s + 15.0) {
-    Fail("turn_failed", "the wrist could not turn the valve (stuck, or torque too low)", in.t_s);
+    Fail("turn_failed",
+         "the valve did not turn by task.turn_deg within 15 s of the expected time (turned " +
+             std::to_string(static_cast<int>(std::lround(RadToDeg(turned_rad_)))) +
+             " deg: stuck, or more torque than the wrist gives)",
+         in.t_s);
   }
 }
 

@@ -8,7 +8,11 @@
 //   reach           reproduce the learned DMP (desired X_VE in the valve frame, closed loop on
 //                   the estimated X_VE), or, when recording, let the pilot teleoperate
 //   grasp           close the gripper on the cross-bar; the world decides whether it holds
-//   turn            roll the wrist by task.turn_deg while the vehicle keeps station
+//   turn            roll the wrist until the valve, measured through the grasp (IMU orientation
+//                   and joint encoders: the jaws' angle about the stem), has turned by
+//                   task.turn_deg, while the vehicle keeps station; the wrist goes on past
+//                   task.turn_deg by whatever the vehicle's passive roll and the grasp's
+//                   compliance take away
 //   release         open the gripper; then done
 //
 // Frames: X_WB is the vehicle pose estimate (EKF position, IMU orientation), X_WV the target
@@ -72,6 +76,7 @@ struct InterventionCommand {
   Pose3 X_VE = Pose3::Identity();  // estimated, when the valve estimate exists
   double dmp_phase_s = 1.0;        // DMP phase variable s (reproduction), 1 before
   double dmp_tau_s = 0.0;          // DMP phase time
+  double valve_turned_rad = 0.0;   // turn: the valve's turn since the grasp, measured through it
 };
 
 class Intervention {
@@ -109,6 +114,7 @@ class Intervention {
   void ReachByDmp(const InterventionInputs& in, const Pose3& X_WV, double dt_s);
   void ReachByPilot(const InterventionInputs& in, const Pose3& X_WV);
   void Grasp(const InterventionInputs& in);
+  void StartTurn(const InterventionInputs& in);
   void Turn(const InterventionInputs& in, double dt_s);
   void Release(const InterventionInputs& in);
   void Hold(const InterventionInputs& in);
@@ -129,8 +135,12 @@ class Intervention {
   double phase_start_s_ = 0.0;
   Pose3 X_WB_hold_ = Pose3::Identity();
   ArmJoints q_hold_ = ArmJoints::Zero();
-  double roll_target_rad_ = 0.0;
   double roll_command_rad_ = 0.0;
+  Mat3 R_WV_turn_ = Mat3::Identity();  // turn: the valve frame estimate latched at the grasp
+  double jaw_angle_rad_ = 0.0;         // turn: the jaws' last angle about z of R_WV_turn_
+  double turned_rad_ = 0.0;            // turn: the valve's turn so far, measured through the grasp
+  double turn_settled_since_s_ = -1.0;
+  std::optional<Pose3> X_WV_last_;     // the latest valve estimate seen
   double settled_since_s_ = -1.0;  // reach: since when E has been within the trigger
   double played_out_s_ = -1.0;     // reach: when the DMP finished playing out
   bool hold_latched_ = false;      // X_WB_hold_ holds a real pose

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "sim/trajectory_columns.hpp"
@@ -64,7 +65,6 @@ Simulation::Simulation(const Scenario& scenario, EpisodeSpec episode, Simulation
   control_dt_s_ = 1.0 / scenario.sim.control_rate_hz;
   const VehicleState truth = world_.vehicle();
   p_WB_start_ = truth.X_WB.translation();
-  valve_angle_start_rad_ = world_.valve_angle_rad(scenario.task.valve_index);
 
   // Navigation starts from a noisy fix and the sensors' first samples (step 0).
   const InitialFix fix = sensors_.MakeInitialFix(0, truth);
@@ -181,10 +181,16 @@ void Simulation::ControlTick() {
   if (cmd.phase_changed)
     Emit({in.t_s, "task_phase", {{"phase", std::string(TaskPhaseName(cmd.phase))}}});
   if (cmd.has_controller && cmd.controller.switched) {
-    Emit({in.t_s,
-          cmd.controller.ik_fallback ? "ik_fallback" : "control_level",
-          {{"from", std::string(ControlLevelName(cmd.controller.previous_level))},
-           {"to", std::string(ControlLevelName(cmd.controller.level))}}});
+    Event e{in.t_s,
+            cmd.controller.ik_fallback ? "ik_fallback" : "control_level",
+            {{"from", std::string(ControlLevelName(cmd.controller.previous_level))},
+             {"to", std::string(ControlLevelName(cmd.controller.level))}}};
+    if (cmd.controller.ik_fallback) {
+      e.data.emplace_back("ik", std::string(IkVerdictName(cmd.controller.ik_verdict)));
+      e.data.emplace_back("limiting_joint",
+                          static_cast<std::int64_t>(cmd.controller.ik_limiting_joint));
+    }
+    Emit(std::move(e));
   }
   if (cmd.phase == TaskPhase::kReach && cmd.has_desired &&
       episode_.mode == EpisodeSpec::Mode::kReproduce) {
@@ -205,12 +211,16 @@ void Simulation::TaskTick() {
   } else if (episode_.mode == EpisodeSpec::Mode::kDemonstrate) {
     Finish(true, "demonstrated", "the pilot reached the grasp pose and the grasp held");
   } else {
-    const double turned_deg =
-        RadToDeg(world_.valve_angle_rad(scenario_.task.valve_index) - valve_angle_start_rad_);
+    const double turned_deg = ValveTurnedSinceGraspDeg().value_or(0.0);
     if (std::abs(turned_deg - scenario_.task.turn_deg) <= scenario_.task.turn_tolerance_deg) {
       Finish(true, "turned", "the valve was grasped and turned by task.turn_deg");
     } else {
-      Finish(false, "turn_failed", "the wrist turned but the valve did not follow");
+      char reason[160];
+      std::snprintf(reason, sizeof reason,
+                    "the valve was released %.1f deg from its angle at the grasp, outside "
+                    "task.turn_deg +- task.turn_tolerance_deg",
+                    turned_deg);
+      Finish(false, "turn_failed", reason);
     }
   }
 }
@@ -255,6 +265,11 @@ void Simulation::UpdateRunningMetrics() {
   summary_.physics_steps = step_;
   summary_.sim_time_s = time_s();
   summary_.max_contact_impulse_Ns = world_.contact_stats().max_impulse_Ns;
+  const bool grasped = world_.gripper().phase == GripperPhase::kGrasped;
+  if (grasped && !was_grasped_) {
+    valve_angle_at_grasp_rad_ = world_.valve_angle_rad(scenario_.task.valve_index);
+  }
+  was_grasped_ = grasped;
   const Vec3 p_WB = world_.vehicle().X_WB.translation();
   const double excursion = (p_WB - p_WB_start_).norm();
   if (std::isfinite(excursion)) {
@@ -278,6 +293,11 @@ void Simulation::LogRow() {
   hooks_.observer->OnRow(row_);
 }
 
+std::optional<double> Simulation::ValveTurnedSinceGraspDeg() const {
+  if (!valve_angle_at_grasp_rad_) return std::nullopt;
+  return RadToDeg(world_.valve_angle_rad(scenario_.task.valve_index) - *valve_angle_at_grasp_rad_);
+}
+
 void Simulation::FillFinalMetrics() {
   if (nav_error_count_ > 0) {
     summary_.nav_position_rms_m =
@@ -287,8 +307,7 @@ void Simulation::FillFinalMetrics() {
     summary_.detection_rate =
         static_cast<double>(summary_.detections) / static_cast<double>(summary_.camera_frames);
   }
-  summary_.valve_turned_deg =
-      RadToDeg(world_.valve_angle_rad(scenario_.task.valve_index) - valve_angle_start_rad_);
+  summary_.valve_turned_deg = ValveTurnedSinceGraspDeg();
   if (!intervention_) return;
   summary_.ik_fallbacks = intervention_->controller().ik_fallbacks();
   if (intervention_->grasp_time_s()) {

@@ -96,6 +96,8 @@ class Simulation {
   void UpdateRunningMetrics();
   void Finish(bool success, std::string outcome, std::string reason);
   void FillFinalMetrics();
+  /// The target valve's turn since the latest grasp of it (true angle), deg; empty before one.
+  std::optional<double> ValveTurnedSinceGraspDeg() const;
 
   const Scenario& scenario_;
   EpisodeSpec episode_;
@@ -122,7 +124,8 @@ class Simulation {
   std::int64_t end_step_ = 0;
   bool finished_ = false;
   Vec3 p_WB_start_ = Vec3::Zero();
-  double valve_angle_start_rad_ = 0.0;
+  std::optional<double> valve_angle_at_grasp_rad_;  // the target valve's, at the latest grasp
+  bool was_grasped_ = false;
   double nav_error_sq_sum_ = 0.0;
   std::int64_t nav_error_count_ = 0;
   std::vector<double> reach_tau_s_;      // phase time and true p_VE during the DMP reach
