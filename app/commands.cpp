@@ -105,7 +105,7 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   const fs::path file =
       options.scenario.empty() ? DataDir() / "scenarios" / "nominal.json" : options.scenario;
   const Scenario scenario =
-      LoadScenarioFile(file, MakeLoadOptions(options.overrides, options.seed));
+      LoadSimulatedScenario(file, MakeLoadOptions(options.overrides, options.seed));
 
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
@@ -165,7 +165,7 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
 
 int DemosCommand(const DemosOptions& options, std::ostream& out) {
   const Scenario scenario =
-      LoadScenarioFile(options.scenario, MakeLoadOptions(options.overrides, options.seed));
+      LoadSimulatedScenario(options.scenario, MakeLoadOptions(options.overrides, options.seed));
   if (options.count < 1)
     throw UsageError("-n must be at least 1, got " + std::to_string(options.count));
   std::error_code ec;
@@ -199,7 +199,7 @@ int ValidateCommand(const std::vector<fs::path>& files, const std::vector<std::s
   int rc = kExitSuccess;
   for (const auto& file : files) {
     try {
-      LoadScenarioFile(file, MakeLoadOptions(overrides, std::nullopt));
+      LoadSimulatedScenario(file, MakeLoadOptions(overrides, std::nullopt));
       out << file.string() << ": ok\n";
     } catch (const ScenarioError& e) {
       out << e.what() << "\n";

@@ -8,9 +8,20 @@
 #include "app/run_outputs.hpp"
 #include "core/rng.hpp"
 #include "scenarios/demonstration_io.hpp"
+#include "sim/initial_state.hpp"
 #include "sim/simulation.hpp"
 
 namespace valvesim {
+
+Scenario LoadSimulatedScenario(const std::filesystem::path& file, const LoadOptions& options) {
+  Scenario s = LoadScenarioFile(file, options);
+  std::vector<LoadError> errors;
+  for (const ScenarioIssue& issue : InitialStateIssues(s)) {
+    errors.push_back({issue.path, issue.message});
+  }
+  if (!errors.empty()) throw ScenarioError(file.string(), std::move(errors));
+  return s;
+}
 
 std::uint64_t DemoSeed(std::uint64_t seed, int k) {
   return Rng(seed, "demonstration/" + std::to_string(k)).NextU64();

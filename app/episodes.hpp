@@ -15,12 +15,17 @@
 #include "core/demonstration.hpp"
 #include "core/dmp.hpp"
 #include "core/scenario.hpp"
+#include "scenarios/scenario_io.hpp"
 #include "sim/perception.hpp"
 #include "sim/run_observer.hpp"
 #include "sim/run_summary.hpp"
 #include "vision/stage_timer.hpp"
 
 namespace valvesim {
+
+/// LoadScenarioFile, then the checks only the physics can make (sim/initial_state.hpp): a
+/// scenario every command that simulates it accepts. Throws ScenarioError.
+Scenario LoadSimulatedScenario(const std::filesystem::path& file, const LoadOptions& options);
 
 /// The seed of demonstration k of an experiment seeded with `seed`.
 std::uint64_t DemoSeed(std::uint64_t seed, int k);

@@ -154,7 +154,7 @@ int RenderCommand(const RenderOptions& options, std::ostream& out) {
   LoadOptions load;
   load.data_dir = DataDir();
   load.overrides = options.overrides;
-  const Scenario scenario = LoadScenarioFile(options.scenario, load);
+  const Scenario scenario = LoadSimulatedScenario(options.scenario, load);
   if (options.at_s < 0.0 || options.at_s > scenario.sim.duration_s) {
     throw UsageError(
         "--at must be in [0, sim.duration_s = " + std::to_string(scenario.sim.duration_s) +

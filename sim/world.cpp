@@ -1,5 +1,7 @@
 #include "sim/world.hpp"
 
+#include <algorithm>
+
 #include "core/hydrodynamics.hpp"
 #include "sim/world_impl.hpp"
 
@@ -69,6 +71,35 @@ void World::StepPhysics() {
   m.bullet.world.stepSimulation(dt, /*maxSubSteps=*/0, dt);
   ++m.step;
   m.contacts.Scan(&m.bullet.dispatcher, time_s(), &m.events);
+}
+
+std::vector<TouchingPair> World::TouchingPairs() {
+  Impl& m = *impl_;
+  m.bullet.world.performDiscreteCollisionDetection();
+  std::vector<TouchingPair> pairs;
+  for (int i = 0; i < m.bullet.dispatcher.getNumManifolds(); ++i) {
+    const btPersistentManifold* manifold = m.bullet.dispatcher.getManifoldByIndexInternal(i);
+    int a = manifold->getBody0()->getUserIndex();
+    int b = manifold->getBody1()->getUserIndex();
+    if (a >= kPanelPart) std::swap(a, b);
+    if (a < 0 || a >= kNumRobotParts || b < kPanelPart) continue;
+    double deepest_m = -1.0;
+    for (int j = 0; j < manifold->getNumContacts(); ++j) {
+      deepest_m = std::max(deepest_m, -manifold->getContactPoint(j).getDistance());
+    }
+    if (deepest_m < 0.0) continue;  // within the collision margin, not touching
+    // A part of several shapes has a manifold per shape: one entry per pair of parts.
+    const std::string part = BodyPartName(a), with = BodyPartName(b);
+    const auto same = std::find_if(pairs.begin(), pairs.end(), [&](const TouchingPair& p) {
+      return p.part == part && p.with == with;
+    });
+    if (same == pairs.end()) {
+      pairs.push_back({part, with, deepest_m});
+    } else {
+      same->penetration_m = std::max(same->penetration_m, deepest_m);
+    }
+  }
+  return pairs;
 }
 
 void World::SetThrusterCommands(std::span<const double> u) { impl_->thrusters.SetCommands(u); }

@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/arm_kinematics.hpp"
@@ -68,6 +69,13 @@ struct ContactStats {
   double last_step_max_impulse_Ns = 0.0;   // largest in the last step
   std::int64_t events = 0;                 // "contact" events so far
   int pairs_in_contact = 0;                // pairs with any impulse in the last step
+};
+
+/// A pair of a robot part and a panel part whose collision shapes touch or overlap.
+struct TouchingPair {
+  std::string part;          // "vehicle", "arm_slew", ..., "arm_wrist" (with the jaws)
+  std::string with;          // "panel", "valve_0", ...
+  double penetration_m = 0;  // deepest overlap of the pair's contact points (>= 0)
 };
 
 class World {
@@ -128,6 +136,10 @@ class World {
   const ContactStats& contact_stats() const;
   /// What the camera sees now (true state), for the renderer.
   SceneState scene_state() const;
+  /// The robot parts that touch the panel or a valve now: runs the collision detection on the
+  /// present poses (it changes nothing a step depends on only on a World not yet stepped, which
+  /// is what callers use it for: checking the initial state).
+  std::vector<TouchingPair> TouchingPairs();
   /// Moves the pending events (in time order) to the end of `out`.
   void DrainEvents(std::vector<Event>* out);
 
