@@ -141,6 +141,10 @@ const char* UpdateResultName(UpdateResult result) {
       return "skipped";
     case UpdateResult::kReacquired:
       return "reacquired";
+    case UpdateResult::kPending:
+      return "pending";
+    case UpdateResult::kReinitialized:
+      return "reinitialized";
   }
   return "?";
 }
@@ -295,9 +299,7 @@ UpdateResult EkfSlam::UpdatePanel(const PanelDetection& detection, const Mat3& R
                                   int landmark_id) {
   CheckInitialized("EkfSlam::UpdatePanel before Initialize");
   if (landmark_id < 0 || landmark_id >= kMaxLandmarks) Fail("UpdatePanel: bad landmark id");
-  PanelMeasurement m =
-      MakePanelMeasurement(detection, X_BC_, R_WB, imu_var_, nav_.detection_cov_scale);
-  m.R.diagonal().array() += kMinVariance;  // a noiseless detection must not make P singular
+  const PanelMeasurement m = Measure(detection, R_WB);
   const int offset = landmark_offset_[static_cast<std::size_t>(landmark_id)];
   if (offset < 0) return AddLandmark(m, R_WB, landmark_id);
 
@@ -326,28 +328,61 @@ UpdateResult EkfSlam::UpdatePanel(const PanelDetection& detection, const Mat3& R
   return result;
 }
 
-UpdateResult EkfSlam::AddLandmark(const PanelMeasurement& m, const Mat3& R_WB, int id) {
-  const int n = state_dim();
-  if (n + kLandmarkStateDim > kMaxStateDim) Fail("AddLandmark: state full");
+PanelMeasurement EkfSlam::Measure(const PanelDetection& detection, const Mat3& R_WB) const {
+  PanelMeasurement m =
+      MakePanelMeasurement(detection, X_BC_, R_WB, imu_var_, nav_.detection_cov_scale);
+  m.R.diagonal().array() += kMinVariance;  // a noiseless detection must not make P singular
+  return m;
+}
+
+LandmarkCandidate EkfSlam::PanelCandidate(const PanelDetection& detection,
+                                          const Mat3& R_WB) const {
+  const PanelMeasurement m = Measure(detection, R_WB);
+  Mat4 Gz = Mat4::Identity();
+  Gz.topLeftCorner<3, 3>() = R_WB;
+  return {LandmarkFromMeasurement(x_.segment<3>(0), m.z, R_WB), Gz * m.R * Gz.transpose()};
+}
+
+void EkfSlam::SetLandmarkFromMeasurement(const PanelMeasurement& m, const Mat3& R_WB, int n) {
   // landmark = g(p_WB, z) = (p_WB + R_WB z_p, z_h): Gx = d g / d x (only p_WB), Gz = d g / d z.
-  Eigen::Matrix<double, 4, Eigen::Dynamic, Eigen::RowMajor, 4, kMaxStateDim> Gx(4, n);
+  // Its correlations are with the vehicle only (any other landmark's follow through it).
+  const int dim = state_dim();
+  Eigen::Matrix<double, 4, Eigen::Dynamic, Eigen::RowMajor, 4, kMaxStateDim> Gx(4, dim);
   Gx.setZero();
   Gx.block<3, 3>(0, 0) = Mat3::Identity();
   Mat4 Gz = Mat4::Identity();
   Gz.topLeftCorner<3, 3>() = R_WB;
+  P_.block(n, 0, kLandmarkStateDim, dim).setZero();
+  P_.block(0, n, dim, kLandmarkStateDim).setZero();
   const Eigen::Matrix<double, 4, Eigen::Dynamic, Eigen::RowMajor, 4, kMaxStateDim> GxP = Gx * P_;
-  const Mat4 P_LL = GxP * Gx.transpose() + Gz * m.R * Gz.transpose();
-
-  const Vec4 landmark = LandmarkFromMeasurement(x_.segment<3>(0), m.z, R_WB);
-  x_.conservativeResize(n + kLandmarkStateDim);
-  x_.segment<4>(n) = landmark;
-  P_.conservativeResize(n + kLandmarkStateDim, n + kLandmarkStateDim);
-  P_.block(n, 0, kLandmarkStateDim, n) = GxP;
-  P_.block(0, n, n, kLandmarkStateDim) = GxP.transpose();
+  const Mat4 P_LL = GxP.leftCols<kVehicleStateDim>() * Gx.leftCols<kVehicleStateDim>().transpose() +
+                    Gz * m.R * Gz.transpose();
+  x_.segment<4>(n) = LandmarkFromMeasurement(x_.segment<3>(0), m.z, R_WB);
+  P_.block(n, 0, kLandmarkStateDim, dim) = GxP;
+  P_.block(0, n, dim, kLandmarkStateDim) = GxP.transpose();
   P_.block<4, 4>(n, n) = 0.5 * (P_LL + P_LL.transpose());
-  landmark_offset_[static_cast<std::size_t>(id)] = n;
   last_d2_ = 0.0;
+}
+
+UpdateResult EkfSlam::AddLandmark(const PanelMeasurement& m, const Mat3& R_WB, int id) {
+  const int n = state_dim();
+  if (n + kLandmarkStateDim > kMaxStateDim) Fail("AddLandmark: state full");
+  x_.conservativeResize(n + kLandmarkStateDim);
+  P_.conservativeResize(n + kLandmarkStateDim, n + kLandmarkStateDim);
+  x_.segment<4>(n).setZero();
+  SetLandmarkFromMeasurement(m, R_WB, n);
+  landmark_offset_[static_cast<std::size_t>(id)] = n;
   return UpdateResult::kInitialized;
+}
+
+UpdateResult EkfSlam::ReinitializeLandmark(const PanelDetection& detection, const Mat3& R_WB,
+                                           int id) {
+  CheckInitialized("EkfSlam::ReinitializeLandmark before Initialize");
+  const int offset = landmark_offset(id);
+  if (offset < 0) Fail("ReinitializeLandmark: no such landmark");
+  SetLandmarkFromMeasurement(Measure(detection, R_WB), R_WB, offset);
+  detection_rejections_ = RejectionRun{};
+  return UpdateResult::kReinitialized;
 }
 
 int EkfSlam::landmark_offset(int id) const {
@@ -506,7 +541,11 @@ Navigator::Navigator(const Scenario& s)
     : panel_(s.panel),
       ekf_(s.navigation, s.sensors, s.camera.X_BC()),
       valve_angles_(s.panel, s.navigation),
-      tracker_(s.navigation.lost_after_missed_ticks) {}
+      tracker_(s.navigation.lost_after_missed_ticks),
+      first_sightings_(s.navigation.landmark_init_detections, ekf_.detection_gate()),
+      rejected_sightings_(std::max(1, s.navigation.landmark_reinit_after_rejections),
+                          ekf_.detection_gate()),
+      reinitialize_(s.navigation.landmark_reinit_after_rejections > 0) {}
 
 void Navigator::Start(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W) {
   ekf_.Initialize(t_s, p_WB_W, v_WB_W);
@@ -532,13 +571,32 @@ CameraTickResult Navigator::OnCamera(double t_s, const PanelDetection* detection
   if (!ekf_.initialized()) Fail("Navigator::OnCamera before Start");
   ekf_.Predict(std::max(ekf_.time_s(), t_s), a_WB_W_);
   CameraTickResult result;
-  if (detection && imu_) result.update = ekf_.UpdatePanel(*detection, imu_->R_WB, 0);
+  if (detection && imu_) result.update = UpdatePanel(*detection, imu_->R_WB);
   const bool accepted = result.update == UpdateResult::kAccepted ||
                         result.update == UpdateResult::kInitialized ||
-                        result.update == UpdateResult::kReacquired;
+                        result.update == UpdateResult::kReacquired ||
+                        result.update == UpdateResult::kReinitialized;
   if (accepted) valve_angles_.Update(t_s, *detection);
   result.transition = tracker_.OnCameraTick(accepted);
   return result;
+}
+
+UpdateResult Navigator::UpdatePanel(const PanelDetection& detection, const Mat3& R_WB) {
+  if (!ekf_.has_landmark(0)) {
+    if (!first_sightings_.Add(ekf_.PanelCandidate(detection, R_WB))) return UpdateResult::kPending;
+    first_sightings_.Clear();
+    return ekf_.UpdatePanel(detection, R_WB, 0);
+  }
+  const UpdateResult result = ekf_.UpdatePanel(detection, R_WB, 0);
+  if (result != UpdateResult::kRejected) {
+    rejected_sightings_.Clear();
+    return result;
+  }
+  if (!reinitialize_ || !rejected_sightings_.Add(ekf_.PanelCandidate(detection, R_WB))) {
+    return result;
+  }
+  rejected_sightings_.Clear();
+  return ekf_.ReinitializeLandmark(detection, R_WB, 0);
 }
 
 std::optional<ValveEstimate> Navigator::valve(int k) const {

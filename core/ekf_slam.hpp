@@ -23,6 +23,7 @@
 
 #include "core/detection.hpp"
 #include "core/frames.hpp"
+#include "core/landmark_consensus.hpp"
 #include "core/navigation_model.hpp"
 #include "core/panel_model.hpp"
 #include "core/scenario.hpp"
@@ -86,6 +87,8 @@ enum class UpdateResult {
   kInitialized,  // a panel detection added its landmark to the state
   kSkipped,      // nothing to do (no measurement, or no IMU orientation yet)
   kReacquired,   // applied after repeated rejections, with an inflated covariance (see params)
+  kPending,      // a detection kept, before the landmark exists, until enough of them agree
+  kReinitialized,  // the landmark was re-initialised from detections the filter kept rejecting
 };
 const char* UpdateResultName(UpdateResult result);
 
@@ -119,6 +122,13 @@ class EkfSlam {
   /// Initialises landmark `landmark_id` in [0, kMaxLandmarks) from its first detection (no gate),
   /// then updates vehicle and landmark from every later one.
   UpdateResult UpdatePanel(const PanelDetection& detection, const Mat3& R_WB, int landmark_id = 0);
+  /// Replaces landmark `landmark_id` (which must exist) by the one this detection implies, as if
+  /// it were first seen now (its correlations with the vehicle rebuilt). kReinitialized.
+  UpdateResult ReinitializeLandmark(const PanelDetection& detection, const Mat3& R_WB,
+                                    int landmark_id = 0);
+  /// The landmark a detection implies from the present vehicle estimate, with the covariance of
+  /// the detection's own error (core/landmark_consensus.hpp).
+  LandmarkCandidate PanelCandidate(const PanelDetection& detection, const Mat3& R_WB) const;
 
   double time_s() const { return t_s_; }
   int state_dim() const { return static_cast<int>(x_.size()); }
@@ -158,6 +168,10 @@ class EkfSlam {
   // After a rejection: true when this one must be re-acquired (the run is then reset).
   bool ShouldReacquire(RejectionRun* run, int reacquire_after);
   UpdateResult AddLandmark(const PanelMeasurement& m, const Mat3& R_WB, int landmark_id);
+  // The landmark's block of the state and covariance from a measurement, at offset n (AddLandmark
+  // after growing the state; ReinitializeLandmark in place).
+  void SetLandmarkFromMeasurement(const PanelMeasurement& m, const Mat3& R_WB, int n);
+  PanelMeasurement Measure(const PanelDetection& detection, const Mat3& R_WB) const;
   void CheckInitialized(const char* what) const;
 
   NavigationParams nav_;
@@ -306,7 +320,10 @@ class Navigator {
   /// updates from depth and DVL (the DVL needs an IMU orientation first). Aborts before Start.
   SensorUpdateResult OnSensors(const SensorReadings& readings);
   /// One camera tick at t_s: predicts to t_s, updates from the detection (null when the panel
-  /// was not detected), takes its handle angles if accepted, and reports the transition.
+  /// was not detected), takes its handle angles if accepted, and reports the transition. The
+  /// landmark is added once navigation.landmark_init_detections detections in a row agree, and
+  /// re-initialised once navigation.landmark_reinit_after_rejections detections in a row were
+  /// rejected by the filter while agreeing with one another (kReinitialized).
   CameraTickResult OnCamera(double t_s, const PanelDetection* detection);
 
   /// Valve k from the panel landmark (in view or not); empty before the first detection.
@@ -320,10 +337,17 @@ class Navigator {
   const DetectionTracker& detection_tracker() const { return tracker_; }
 
  private:
+  // The panel update with the consensus rules: the landmark only from agreeing detections,
+  // re-initialised from agreeing ones the filter keeps rejecting.
+  UpdateResult UpdatePanel(const PanelDetection& detection, const Mat3& R_WB);
+
   PanelParams panel_;
   EkfSlam ekf_;
   ValveAngleTracker valve_angles_;
   DetectionTracker tracker_;
+  LandmarkConsensus first_sightings_;
+  LandmarkConsensus rejected_sightings_;
+  bool reinitialize_ = true;
   std::optional<ImuSample> imu_;
   Vec3 a_WB_W_ = Vec3::Zero();
 };

@@ -25,6 +25,11 @@ struct NavigationParams {
   int dvl_reacquire_after_rejections = 1;
   int depth_reacquire_after_rejections = 3;
   int detection_reacquire_after_rejections = 10;
+  // The panel landmark: added once this many detections in a row agree on where the panel is
+  // (one outlier must not become the map), and re-initialised from detections the filter
+  // rejected this many times in a row while they agreed with one another (0: never).
+  int landmark_init_detections = 3;
+  int landmark_reinit_after_rejections = 5;
   // Factor on the detections' own covariance (vision's PnP covariance may be optimistic).
   double detection_cov_scale = 1.0;
   // Whether the filter adds the IMU orientation noise to the DVL and detection covariances.
@@ -75,6 +80,16 @@ struct NavigationParams {
              {.doc = "the same for depth (0: never)", .min = 0});
     a->Visit("detection_reacquire_after_rejections", &detection_reacquire_after_rejections,
              {.doc = "the same for panel detections (0: never)", .min = 0});
+    a->Visit("landmark_init_detections", &landmark_init_detections,
+             {.doc = "detections in a row that must agree (chi-square at "
+                     "detection_gate_probability) before the panel landmark is added",
+              .min = 1,
+              .max = 16});
+    a->Visit("landmark_reinit_after_rejections", &landmark_reinit_after_rejections,
+             {.doc = "rejected detections in a row, agreeing with one another, that re-initialise "
+                     "the panel landmark on them (0: never)",
+              .min = 0,
+              .max = 16});
     a->Visit("detection_cov_scale", &detection_cov_scale,
              {.doc = "factor on each detection's covariance", .min = 0.0, .exclusive_min = true});
     a->Visit("model_imu_orientation_noise", &model_imu_orientation_noise,

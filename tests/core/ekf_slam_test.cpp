@@ -518,6 +518,7 @@ TEST(DetectionTracker, ReportsFirstDetectionLossAndRecovery) {
 
 TEST(Navigator, ValveEstimateExistsOnlyAfterTheFirstDetectionAndSurvivesOcclusion) {
   Scenario s;
+  s.navigation.landmark_init_detections = 1;  // the consensus has its own tests
   Fixture f;
   Navigator nav(s);
   nav.Start(0.0, f.p_WB, f.v_WB);

@@ -217,7 +217,9 @@ TEST(Navigation, NeesIsConsistentOverFiftySeededRunsAndTheLandmarkWaitsForItsDet
     traces.push_back(RunKinematic(s, RunOptions{}));
     const Trace& tr = traces.back();
     ASSERT_GT(tr.first_detection_tick, 5) << "the panel must start out of view";
-    EXPECT_EQ(tr.init_tick, tr.first_detection_tick) << "run " << run;
+    // Added once landmark_init_detections detections in a row agree: here the first ones.
+    EXPECT_EQ(tr.init_tick, tr.first_detection_tick + s.navigation.landmark_init_detections - 1)
+        << "run " << run;
     EXPECT_FALSE(tr.landmark_before_detection) << "run " << run;
   }
   // Per camera tick, the NEES averaged over the runs; ticks counted from the end so every run
