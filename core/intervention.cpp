@@ -21,6 +21,8 @@ const char* TaskPhaseName(TaskPhase phase) {
       return "done";
     case TaskPhase::kFailed:
       return "failed";
+    case TaskPhase::kRetreat:
+      return "retreat";
   }
   return "?";
 }
@@ -32,6 +34,18 @@ double JawAngleAbout(const Mat3& R_WR, const Mat3& R_WE) {
   const Vec3 x_E_R = R_WR.transpose() * R_WE.col(0);
   return std::atan2(x_E_R.y(), x_E_R.x());
 }
+
+// Rotation angle from R_VE to the nearer of the two ideal grasps (R_VE = I or Rz(pi): the jaws
+// are symmetric), rad.
+double GraspAngleError(const Mat3& R_VE) {
+  const Mat3 flip = Eigen::AngleAxisd(kPi, Vec3::UnitZ()).toRotationMatrix();
+  return std::min(RotationAngle(R_VE), RotationAngle(flip.transpose() * R_VE));
+}
+
+// Retreat: E backs off the cross-bar along -z_V to this distance before reaching again.
+constexpr double kRetreatStandoff_m = 0.08;
+constexpr double kRetreatReached_m = 0.01;
+constexpr double kRetreatTimeout_s = 10.0;
 
 // The turn ends once the valve, measured through the grasp, is this close to task.turn_deg
 // (a fraction of the tolerance the task is judged by) for kTurnSettle_s.
@@ -58,7 +72,8 @@ Intervention::Intervention(const Scenario& scenario, Mode mode)
       task_(scenario.task),
       arm_(scenario.arm),
       controller_(scenario.arm, scenario.controller),
-      station_keeping_(scenario.vehicle_control.station_keeping) {
+      station_keeping_(scenario.vehicle_control.station_keeping),
+      retries_left_(scenario.task.grasp_retries) {
   cmd_.q_target = ArmJoints(arm_.slew.initial_rad, arm_.elevation.initial_rad,
                             arm_.elbow.initial_rad, arm_.roll.initial_rad);
 }
@@ -123,6 +138,9 @@ const InterventionCommand& Intervention::Tick(const InterventionInputs& in, doub
     case TaskPhase::kRelease:
       Release(in);
       break;
+    case TaskPhase::kRetreat:
+      Retreat(in);
+      break;
     case TaskPhase::kDone:
     case TaskPhase::kFailed:
       Hold(in);
@@ -152,7 +170,11 @@ void Intervention::WaitForValve(const InterventionInputs& in) {
     if (in.t_s - phase_start_s_ > task_.wait_for_valve_timeout_s) {
       Fail("lost_valve", "the panel was not detected within task.wait_for_valve_timeout_s", in.t_s);
     }
+    // Search: keep station where the vehicle is, facing the panel's charted place.
     Hold(in);
+    const Vec3 to_panel_W = scenario_.panel.position_W_m - in.X_WB.translation();
+    cmd_.nu_B = station_keeping_.Update(in.X_WB, X_WB_hold_.translation(),
+                                        std::atan2(to_panel_W.y(), to_panel_W.x()));
     return;
   }
   controller_.Reset(in.X_WB);
@@ -186,7 +208,8 @@ void Intervention::ReachByDmp(const InterventionInputs& in, const Pose3& X_WV, d
   if (played_out_s_ < 0.0) played_out_s_ = in.t_s;
   // Close once E has stayed within the trigger distance of the grasp point for grasp_settle_s;
   // after reach_timeout_s, close anyway and let the gripper's grasp test decide.
-  if (cmd_.X_VE.translation().norm() < task_.grasp_trigger_distance_m) {
+  if (cmd_.X_VE.translation().norm() < task_.grasp_trigger_distance_m &&
+      GraspAngleError(cmd_.X_VE.linear()) < DegToRad(task_.grasp_trigger_angle_deg)) {
     if (settled_since_s_ < 0.0) settled_since_s_ = in.t_s;
   } else {
     settled_since_s_ = -1.0;
@@ -224,9 +247,10 @@ void Intervention::StartGrasp(const InterventionInputs& in) {
 
 void Intervention::Grasp(const InterventionInputs& in) {
   // Keep servoing E onto the grasp pose (X_VE = I) while the jaws close: the vehicle keeps
-  // moving a little, and freezing the joints would let E drift off the bar.
+  // moving a little, and freezing the joints would let E drift off the bar. Position only: an
+  // approach re-alignment now would swing the arm to another configuration under the jaws.
   if (in.X_WV) {
-    StepController(in, {.X_BE = in.X_WB.inverse() * *in.X_WV, .align_approach = true});
+    StepController(in, {.X_BE = in.X_WB.inverse() * *in.X_WV, .align_approach = false});
     q_hold_ = cmd_.q_target;
   } else {
     cmd_.q_target = q_hold_;
@@ -234,20 +258,64 @@ void Intervention::Grasp(const InterventionInputs& in) {
   }
   const double patience_s = arm_.gripper.close_time_s + 2.0;
   if (in.gripper == GripperState::kGrasped) {
-    grasp_time_s_ = in.t_s;
     if (mode_ == Mode::kDemonstrate) {
+      grasp_time_s_ = in.t_s;
       cmd_.gripper = GripperCommand::kOpen;  // the demonstration ends at the grasp
       Enter(TaskPhase::kRelease, in.t_s);
       return;
     }
+    // A grasp that is to turn the valve: the jaws centred on the cross-bar, the roll axis on
+    // the stem, as far as the estimate tells.
+    const double off_m = cmd_.X_VE.translation().norm();
+    const double off_rad = GraspAngleError(cmd_.X_VE.linear());
+    if (in.X_WV && (off_m > task_.grasp_position_tolerance_m / 2.0 ||
+                    off_rad > DegToRad(task_.grasp_angle_tolerance_deg) / 2.0)) {
+      RetryOrFail(in, "", "");
+      if (cmd_.phase == TaskPhase::kRetreat) return;
+    }
+    grasp_time_s_ = in.t_s;
     StartTurn(in);
     Enter(TaskPhase::kTurn, in.t_s);
   } else if (in.gripper == GripperState::kClosedEmpty) {
-    Fail("grasp_failed", in.grasp_failure.empty() ? "the jaws closed on nothing" : in.grasp_failure,
-         in.t_s);
+    RetryOrFail(in, "grasp_failed",
+                in.grasp_failure.empty() ? "the jaws closed on nothing" : in.grasp_failure);
   } else if (in.t_s - phase_start_s_ > patience_s) {
     Fail("grasp_failed", "the gripper did not finish closing", in.t_s);
   }
+}
+
+void Intervention::RetryOrFail(const InterventionInputs& in, std::string outcome,
+                               std::string reason) {
+  // A re-approach replays the DMP from its start: allow its duration and the retreat.
+  const double needed_s = (dmp_ ? dmp_->model().duration_s : 0.0) + kRetreatTimeout_s +
+                          task_.grasp_settle_s + arm_.gripper.close_time_s;
+  if (mode_ == Mode::kReproduce && retries_left_ > 0 &&
+      in.t_s + needed_s < scenario_.sim.duration_s) {
+    --retries_left_;
+    cmd_.gripper = GripperCommand::kOpen;
+    Enter(TaskPhase::kRetreat, in.t_s);
+    return;
+  }
+  if (!outcome.empty()) Fail(std::move(outcome), std::move(reason), in.t_s);
+}
+
+void Intervention::Retreat(const InterventionInputs& in) {
+  if (!in.X_WV) {
+    cmd_.q_target = q_hold_;
+    Hold(in);
+    return;
+  }
+  const Pose3 X_VE_standoff = MakePose(Mat3::Identity(), Vec3(0.0, 0.0, -kRetreatStandoff_m));
+  StepController(in, {.X_BE = in.X_WB.inverse() * *in.X_WV * X_VE_standoff,
+                      .align_approach = false});
+  const bool open = in.gripper == GripperState::kOpen;
+  const bool away =
+      (cmd_.X_VE.translation() - X_VE_standoff.translation()).norm() < kRetreatReached_m;
+  if (!open || !(away || in.t_s - phase_start_s_ > kRetreatTimeout_s)) return;
+  controller_.Reset(in.X_WB);
+  dmp_->Reset(Vec6FromPose(cmd_.X_VE, dmp_->model().start.tail<3>()));
+  played_out_s_ = -1.0;
+  Enter(TaskPhase::kReach, in.t_s);
 }
 
 void Intervention::StartTurn(const InterventionInputs& in) {

@@ -3,11 +3,20 @@
 // task state machine that, each control tick, turns the navigation's estimates into arm and
 // vehicle commands through the hierarchical controller.
 //
-//   wait_for_valve  station keeping until navigation has the panel landmark (the valve pose);
-//                   lost_valve after task.wait_for_valve_timeout_s
+//   wait_for_valve  until navigation has the panel landmark (the valve pose): station keeping,
+//                   turned toward the panel's charted place (panel.position_W_m) so that a
+//                   panel outside the camera's view is brought into it; lost_valve after
+//                   task.wait_for_valve_timeout_s
 //   reach           reproduce the learned DMP (desired X_VE in the valve frame, closed loop on
 //                   the estimated X_VE), or, when recording, let the pilot teleoperate
-//   grasp           close the gripper on the cross-bar; the world decides whether it holds
+//                   until E has played the DMP out and stayed within the trigger distance and
+//                   angle of the grasp pose (estimated) for task.grasp_settle_s
+//   grasp           close the gripper on the cross-bar, the arm holding E on it (no approach
+//                   re-alignment while the jaws close); the world decides whether it holds,
+//                   and the estimate must find the grasp centred (within half the gripper's
+//                   tolerances) before the turn
+//   retreat         after a failed or off-centre grasp, with task.grasp_retries left: open,
+//                   back E off the bar along -z_V, then reach again (the DMP from the start)
 //   turn            roll the wrist until the valve, measured through the grasp (IMU orientation
 //                   and joint encoders: the jaws' angle about the stem), has turned by
 //                   task.turn_deg, while the vehicle keeps station; the wrist goes on past
@@ -40,8 +49,9 @@ enum class TaskPhase : int {
   kRelease = 4,
   kDone = 5,
   kFailed = 6,
+  kRetreat = 7,
 };
-/// "wait_for_valve", "reach", "grasp", "turn", "release", "done", "failed".
+/// "wait_for_valve", "reach", "grasp", "turn", "release", "done", "failed", "retreat".
 const char* TaskPhaseName(TaskPhase phase);
 
 /// What the gripper reports to the task (a subset of the simulation's gripper phases).
@@ -117,6 +127,10 @@ class Intervention {
   void StartTurn(const InterventionInputs& in);
   void Turn(const InterventionInputs& in, double dt_s);
   void Release(const InterventionInputs& in);
+  void Retreat(const InterventionInputs& in);
+  // After a failed or off-centre grasp: retreat and reach again if retries and time allow,
+  // else fail with outcome and reason.
+  void RetryOrFail(const InterventionInputs& in, std::string outcome, std::string reason);
   void Hold(const InterventionInputs& in);
   void StartGrasp(const InterventionInputs& in);
   void StepController(const InterventionInputs& in, const DesiredEePose& target);
@@ -141,6 +155,7 @@ class Intervention {
   double turned_rad_ = 0.0;            // turn: the valve's turn so far, measured through the grasp
   double turn_settled_since_s_ = -1.0;
   std::optional<Pose3> X_WV_last_;     // the latest valve estimate seen
+  int retries_left_ = 0;
   double settled_since_s_ = -1.0;  // reach: since when E has been within the trigger
   double played_out_s_ = -1.0;     // reach: when the DMP finished playing out
   bool hold_latched_ = false;      // X_WB_hold_ holds a real pose

@@ -71,7 +71,9 @@ struct TaskParams {
   double grasp_angle_tolerance_deg = 12.0;     // jaws to cross-bar alignment
   double wait_for_valve_timeout_s = 20.0;  // no panel landmark by then: lost_valve
   double grasp_trigger_distance_m = 0.006; // close when the estimated |p_VE| is below this ...
+  double grasp_trigger_angle_deg = 3.0;    // ... and the estimated jaw-to-bar angle below this
   double grasp_settle_s = 0.5;             // ... for this long, once the reach has played out
+  int grasp_retries = 1;                   // re-approaches after a failed or off-centre grasp
   double reach_timeout_s = 30.0;           // after the DMP played out, give up reaching then
   double turn_rate_rad_s = 0.3;            // wrist roll rate while turning
   double turn_tolerance_deg = 5.0;         // turned this close to turn_deg counts as turned
@@ -91,6 +93,17 @@ struct TaskParams {
     a->Visit("grasp_trigger_distance_m", &grasp_trigger_distance_m,
              {.doc = "close the gripper when the estimated E-to-valve distance is below this, m",
               .min = 0.0, .exclusive_min = true});
+    a->Visit("grasp_trigger_angle_deg", &grasp_trigger_angle_deg,
+             {.doc = "... and the estimated angle between the jaws and the ideal grasp below "
+                     "this, deg",
+              .min = 0.0,
+              .max = 90.0,
+              .exclusive_min = true});
+    a->Visit("grasp_retries", &grasp_retries,
+             {.doc = "after a failed grasp, or one the estimate finds off-centre, open, back off "
+                     "and re-approach this many times",
+              .min = 0,
+              .max = 5});
     a->Visit("grasp_settle_s", &grasp_settle_s,
              {.doc = "... held for this long after the DMP has played out, s", .min = 0.0});
     a->Visit("reach_timeout_s", &reach_timeout_s,

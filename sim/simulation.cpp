@@ -144,11 +144,12 @@ void Simulation::NavigationTick() {
   const double t_s = static_cast<double>(step_ + 1) * scenario_.sim.physics_dt_s;
   const CameraTickResult r = navigator_.OnCamera(t_s, has_detection_ ? &detection_ : nullptr);
   detected_ = r.update == UpdateResult::kAccepted || r.update == UpdateResult::kInitialized ||
-              r.update == UpdateResult::kReacquired;
+              r.update == UpdateResult::kReacquired || r.update == UpdateResult::kReinitialized;
   if (detected_) ++summary_.detections;
   if (has_detection_ && r.update == UpdateResult::kRejected) {
     Emit({t_s, "detection_rejected", {{"mahalanobis_sq", navigator_.ekf().last_mahalanobis_sq()}}});
   }
+  if (r.update == UpdateResult::kReinitialized) Emit({t_s, "landmark_reinitialized", {}});
   if (r.transition != DetectionTransition::kNone) {
     Emit({t_s, DetectionTransitionName(r.transition), {}});
   }
