@@ -80,6 +80,37 @@ TEST_F(InterventionTest, RenderedCameraAndVisionTurnTheValve) {
   EXPECT_LT(m["nav_position_rms_m"].get<double>(), 0.03);
 }
 
+TEST_F(InterventionTest, AStiffValveIsTurnedByTurnDegMeasuredOnTheValve) {
+  // Twice the breakaway torque: the vehicle rolls more under the reaction, the wrist must go
+  // farther; the turn is closed on the valve, so the valve still ends within a degree.
+  const Json m = RunWithDemos(R"({"camera": {"mode": "model"}, "sim": {"duration_s": 60},
+    "panel": {"valves": [{"position_P_m": [-0.25, -0.125]},
+                         {"position_P_m": [0.0, -0.125], "breakaway_torque_Nm": 3.0},
+                         {"position_P_m": [0.0, 0.125]}, {"position_P_m": [0.25, -0.125]}]}})",
+                              "stiff");
+  ExpectTurned(m, Scenario{});
+  EXPECT_NEAR(m["valve_turned_deg"].get<double>(), Scenario{}.task.turn_deg, 1.0);
+}
+
+TEST_F(InterventionTest, AStartTouchingThePanelIsABadScenario) {
+  const auto file = dir_.Write("touching.json", R"({"camera": {"mode": "model"},
+    "vehicle": {"initial_position_W_m": [0.3, 0.0, 5.0]}})");
+  RunOptions o;
+  o.scenario = file;
+  o.out_dir = dir_ / "touching";
+  o.progress = false;
+  std::ostringstream out;
+  try {
+    RunCommand(o, out);
+    FAIL() << "a start in contact must be refused";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/vehicle/initial_position_W_m"), std::string::npos) << what;
+    EXPECT_NE(what.find("touches panel"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "touching" / "metrics.json"));
+}
+
 TEST_F(InterventionTest, WithoutACameraTheValveIsNeverFound) {
   const Json m = RunWithDemos(R"({"camera": {"mode": "off"}, "sim": {"duration_s": 30},
                                   "task": {"wait_for_valve_timeout_s": 5}})", "blind");
