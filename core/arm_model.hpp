@@ -57,6 +57,13 @@ struct JointParams {
              {.doc = "joint servo: commanded rate = gain * angle error (+ rate feed-forward), "
                      "within max_speed_rad_s and max_torque_Nm, 1/s",
               .min = 0.0, .exclusive_min = true});
+    a->Check(continuous || min_rad < max_rad, "max_rad", "max_rad > min_rad (unless continuous)",
+             [&] { return Got("max_rad", max_rad, "<=", "min_rad", min_rad); });
+    a->Check(continuous || !(min_rad < max_rad) || (min_rad <= initial_rad && initial_rad <= max_rad),
+             "initial_rad", "min_rad <= initial_rad <= max_rad (unless continuous)", [&] {
+               return Cat(FormatNumber(initial_rad), " outside [", FormatNumber(min_rad), ", ",
+                          FormatNumber(max_rad), "]");
+             });
   }
 };
 
@@ -86,6 +93,8 @@ struct GripperParams {
     a->Visit("hold_force_N", &hold_force_N,
              {.doc = "grasp strength: largest force (N) and torque (N m) the grasp transmits",
               .min = 0.0, .exclusive_min = true});
+    a->Check(closed_width_m < open_width_m, "closed_width_m", "closed_width_m < open_width_m",
+             [&] { return Got("closed_width_m", closed_width_m, ">=", "open_width_m", open_width_m); });
   }
 };
 
@@ -134,6 +143,19 @@ struct ArmParams {
     a->Visit("elbow", &elbow, {.doc = "joint 3, about y"});
     a->Visit("roll", &roll, {.doc = "joint 4, about z (wrist roll)"});
     a->Visit("gripper", &gripper, {.doc = "two-jaw gripper"});
+    // The kinematics (core/arm_ik.hpp) are those of a planar arm: the elevation and elbow axes
+    // parallel, every link offset in the slew link's x-z plane, the tool on the roll axis.
+    const char* planar = "0 (a planar arm: link offsets in the x-z plane, the tool on the roll axis)";
+    a->Check(elevation_offset_m.y() == 0.0, "elevation_offset_m/1", planar,
+             [&] { return FormatNumber(elevation_offset_m.y()); });
+    a->Check(elbow_offset_m.y() == 0.0, "elbow_offset_m/1", planar,
+             [&] { return FormatNumber(elbow_offset_m.y()); });
+    a->Check(roll_offset_m.y() == 0.0, "roll_offset_m/1", planar,
+             [&] { return FormatNumber(roll_offset_m.y()); });
+    a->Check(tool_offset_m.x() == 0.0, "tool_offset_m/0", planar,
+             [&] { return FormatNumber(tool_offset_m.x()); });
+    a->Check(tool_offset_m.y() == 0.0, "tool_offset_m/1", planar,
+             [&] { return FormatNumber(tool_offset_m.y()); });
   }
 };
 

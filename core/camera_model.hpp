@@ -44,21 +44,25 @@ struct CameraParams {
     a->Visit("mode", &mode,
              {.doc = "render (OSMesa + vision), model (noisy true pose, no pixels) or off",
               .one_of = {"render", "model", "off"}});
-    a->Visit("rate_hz", &rate_hz, {.doc = "frame rate, Hz", .min = 0.0, .exclusive_min = true});
+    a->Visit("rate_hz", &rate_hz,
+             {.doc = "frame rate, Hz", .min = 0.0, .max = 100.0, .exclusive_min = true});
     a->Visit("width_px", &width_px, {.doc = "image width, px", .min = 16, .max = 4096});
     a->Visit("height_px", &height_px, {.doc = "image height, px", .min = 16, .max = 4096});
-    a->Visit("fx_px", &fx_px, {.doc = "focal length x, px", .min = 1.0});
-    a->Visit("fy_px", &fy_px, {.doc = "focal length y, px", .min = 1.0});
+    // 1e5 px: a field of view of 2.3 deg across the largest image; beyond, no panel fits.
+    a->Visit("fx_px", &fx_px, {.doc = "focal length x, px", .min = 1.0, .max = 1e5});
+    a->Visit("fy_px", &fy_px, {.doc = "focal length y, px", .min = 1.0, .max = 1e5});
     a->Visit("cx_px", &cx_px, {.doc = "principal point x, px"});
     a->Visit("cy_px", &cy_px, {.doc = "principal point y, px"});
     a->Visit("mount_position_B_m", &mount_position_B_m, {.doc = "optical centre in B, m"});
     a->Visit("tilt_down_deg", &tilt_down_deg,
              {.doc = "optical axis pitched below x_B, deg", .min = -90.0, .max = 90.0});
-    a->Visit("near_m", &near_m, {.doc = "near clipping plane, m", .min = 0.001});
-    a->Visit("far_m", &far_m, {.doc = "far clipping plane, m", .min = 0.1});
+    a->Visit("near_m", &near_m, {.doc = "near clipping plane, m", .min = 0.001, .max = 100.0});
+    a->Visit("far_m", &far_m, {.doc = "far clipping plane, m", .min = 0.1, .max = 10000.0});
     a->Visit("image_noise_std", &image_noise_std,
              {.doc = "Gaussian noise std on 8-bit intensities", .min = 0.0, .max = 128.0});
-    a->Visit("blur_sigma_px", &blur_sigma_px, {.doc = "Gaussian blur sigma, px", .min = 0.0});
+    // 20 px: a 121 px kernel, already a featureless image; the cost grows with the kernel.
+    a->Visit("blur_sigma_px", &blur_sigma_px,
+             {.doc = "Gaussian blur sigma, px", .min = 0.0, .max = 20.0});
     a->Visit("model_position_noise_m", &model_position_noise_m,
              {.doc = "model mode: panel position noise std, m", .min = 0.0});
     a->Visit("model_yaw_noise_deg", &model_yaw_noise_deg,
@@ -73,6 +77,12 @@ struct CameraParams {
     a->Visit("lamp_cone_deg", &lamp_cone_deg,
              {.doc = "lamp half-angle about the optical axis, deg", .min = 1.0, .max = 90.0});
     a->Visit("seabed_depth_m", &seabed_depth_m, {.doc = "seabed plane depth z_W, m"});
+    a->Check(near_m < far_m, "far_m", "far_m > near_m",
+             [&] { return Got("far_m", far_m, "<=", "near_m", near_m); });
+    a->Check(0.0 <= cx_px && cx_px <= width_px, "cx_px", "a principal point in the image (0 <= cx_px <= width_px)",
+             [&] { return Got("cx_px", cx_px, "vs", "width_px", width_px); });
+    a->Check(0.0 <= cy_px && cy_px <= height_px, "cy_px", "a principal point in the image (0 <= cy_px <= height_px)",
+             [&] { return Got("cy_px", cy_px, "vs", "height_px", height_px); });
   }
 
   /// R_BC: z_C along x_B pitched down by tilt_down_deg, x_C along y_B.

@@ -70,6 +70,16 @@ struct ControllerParams {
     a->Visit(
         "align_exit_deg", &align_exit_deg,
         {.doc = "approach error below which the alignment stops, deg", .min = 0.0, .max = 90.0});
+    // Hysteresis: each level hands over only once well inside the other's region.
+    a->Check(align_exit_deg <= align_enter_deg, "align_exit_deg",
+             "align_exit_deg <= align_enter_deg", [&] {
+               return Got("align_exit_deg", align_exit_deg, ">", "align_enter_deg", align_enter_deg);
+             });
+    a->Check(ik_enter_margin_rad <= goal_margin_rad, "ik_enter_margin_rad",
+             "ik_enter_margin_rad <= goal_margin_rad", [&] {
+               return Got("ik_enter_margin_rad", ik_enter_margin_rad, ">", "goal_margin_rad",
+                          goal_margin_rad);
+             });
   }
 };
 
@@ -199,7 +209,28 @@ struct PilotParams {
              {.doc = "position error accepted at the grasp, m", .min = 0.0, .exclusive_min = true});
     a->Visit("dwell_s", &dwell_s, {.doc = "time held within tolerance before done, s", .min = 0.0});
     a->Visit("timeout_s", &timeout_s,
-             {.doc = "the pilot gives up after this, s", .min = 0.0, .exclusive_min = true});
+             {.doc = "the pilot gives up after this, s", .min = 0.0, .max = 3600.0,
+              .exclusive_min = true});
+    Range(a, "speed", speed_min_m_s, speed_max_m_s, "_m_s");
+    Range(a, "insert_speed", insert_speed_min_m_s, insert_speed_max_m_s, "_m_s");
+    Range(a, "turn_rate", turn_rate_min_rad_s, turn_rate_max_rad_s, "_rad_s");
+    Range(a, "reaction", reaction_min_s, reaction_max_s, "_s");
+    Range(a, "start_delay", start_delay_min_s, start_delay_max_s, "_s");
+    Range(a, "hesitation", hesitation_min_s, hesitation_max_s, "_s");
+    Range(a, "damping", damping_min, damping_max, "");
+    Range(a, "standoff", standoff_min_m, standoff_max_m, "_m");
+    Range(a, "roll_start", roll_start_min, roll_start_max, "");
+    Range(a, "correction_gain", correction_gain_min, correction_gain_max, "");
+  }
+
+ private:
+  // Each [min, max] pair is sampled uniformly: min <= max.
+  template <class A>
+  static void Range(A* a, const std::string& stem, double lo, double hi, const std::string& unit) {
+    const std::string lo_name = Cat(stem, "_min", unit), hi_name = Cat(stem, "_max", unit);
+    a->Check(lo <= hi, hi_name, Cat(hi_name, " >= ", lo_name), [&] {
+      return Got(hi_name.c_str(), hi, "<", lo_name.c_str(), lo);
+    });
   }
 };
 

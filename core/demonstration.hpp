@@ -72,9 +72,11 @@ struct DemonstrationSetParams {
     a->Visit("files", &files,
              {.doc = "demonstration CSV files (docs/demonstration_format.md), relative to the "
                      "scenario file; empty: record pilot_count with the pilot",
-              .is_path = true});
+              .is_path = true,
+              .max_items = 100});
+    // 50 recordings: each is a whole simulated episode of up to pilot.timeout_s.
     a->Visit("pilot_count", &pilot_count,
-             {.doc = "demonstrations the pilot records when files is empty", .min = 0});
+             {.doc = "demonstrations the pilot records when files is empty", .min = 0, .max = 50});
   }
 };
 

@@ -38,7 +38,10 @@ struct DmpParams {
   template <class A>
   void Serialize(A* a) {
     a->Visit("num_basis", &num_basis,
-             {.doc = "number K of Gaussians equally spaced in phase time (>= 2)", .min = 0});
+             {.doc = "number K of Gaussians equally spaced in phase time (>= 2; at most 500: "
+                     "learning solves a num_samples x K least-squares problem)",
+              .min = 0,
+              .max = 500});
     a->Visit("kp", &kp,
              {.doc = "stiffness of the learning targets and of stiffness \"scalar\", 1/s^2",
               .min = 0.0,
@@ -78,7 +81,10 @@ struct DmpParams {
                      "\"quaternion\": geodesic orientation error log(q_mu q^-1)",
               .one_of = {"rpy", "quaternion"}});
     a->Visit("num_samples", &num_samples,
-             {.doc = "points each demonstration is resampled to over its duration", .min = 0});
+             {.doc = "points each demonstration is resampled to over its duration (at most "
+                     "20000: 80 MB of basis matrix with the most Gaussians)",
+              .min = 0,
+              .max = 20000});
     a->Visit("smoothing_points", &smoothing_points,
              {.doc = "width of the centred moving average applied before each finite "
                      "difference (odd; 1: no smoothing)",

@@ -2,6 +2,7 @@
 // The valve panel and its T-bar valves. Panel frame P (core/frames.hpp): origin at the centre
 // of the front face, x right and y down as seen from the front, z into the panel. The panel is
 // vertical; its pose in W is a position and the heading a viewer faces to see it squarely.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,17 @@ struct ValveParams {
     a->Visit("has_end_stops", &has_end_stops, {.doc = "limit the valve's travel"});
     a->Visit("min_angle_deg", &min_angle_deg, {.doc = "lower end stop, deg"});
     a->Visit("max_angle_deg", &max_angle_deg, {.doc = "upper end stop, deg"});
+    a->Check(!has_end_stops || min_angle_deg < max_angle_deg, "max_angle_deg",
+             "max_angle_deg > min_angle_deg (with has_end_stops)", [&] {
+               return Got("max_angle_deg", max_angle_deg, "<=", "min_angle_deg", min_angle_deg);
+             });
+    a->Check(!has_end_stops || !(min_angle_deg < max_angle_deg) ||
+                 (min_angle_deg <= initial_angle_deg && initial_angle_deg <= max_angle_deg),
+             "initial_angle_deg", "initial_angle_deg within the end stops (with has_end_stops)",
+             [&] {
+               return Cat(FormatNumber(initial_angle_deg), " outside the end stops [",
+                          FormatNumber(min_angle_deg), ", ", FormatNumber(max_angle_deg), "] deg");
+             });
   }
 };
 
@@ -69,9 +81,18 @@ struct PanelParams {
     a->Visit("crossbar_length_m", &crossbar_length_m, {.doc = "T-bar length, m", .min = 0.01});
     a->Visit("crossbar_diameter_m", &crossbar_diameter_m, {.doc = "T-bar diameter, m", .min = 0.002});
     a->Visit("stem_diameter_m", &stem_diameter_m, {.doc = "valve stem diameter, m", .min = 0.002});
-    a->Visit("valves", &valves, {.doc = "the valves on the panel"});
+    a->Visit("valves", &valves, {.doc = "the valves on the panel", .max_items = 64});
     a->Visit("template_image", &template_image,
              {.doc = "face texture and detector template (PNG)", .is_path = true});
+    for (std::size_t k = 0; k < valves.size(); ++k) {
+      const Eigen::Vector2d& xy = valves[k].position_P_m;
+      a->Check(std::abs(xy.x()) <= width_m / 2 && std::abs(xy.y()) <= height_m / 2,
+               Cat("valves/", std::to_string(k), "/position_P_m"),
+               "a position on the panel face (|x| <= width_m / 2, |y| <= height_m / 2)", [&] {
+                 return Cat(VectorText(xy), " on a ", FormatNumber(width_m), " x ",
+                            FormatNumber(height_m), " m face");
+               });
+    }
   }
 
   /// R_WP: z_P horizontal at heading_deg, y_P down (= z_W).

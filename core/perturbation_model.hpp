@@ -26,6 +26,12 @@ struct PushParams {
     a->Visit("force_N", &force_N, {.doc = "force (type force), N"});
     a->Visit("impulse_Ns", &impulse_Ns, {.doc = "impulse (type impulse), N s"});
     a->Visit("frame", &frame, {.doc = "axes of the vector", .one_of = {"body", "world"}});
+    a->Check(type != "force" || impulse_Ns.isZero(), "impulse_Ns",
+             "no impulse_Ns on a push of type \"force\" (it applies to \"impulse\" only)",
+             [&] { return "a non-zero impulse"; });
+    a->Check(type != "impulse" || force_N.isZero(), "force_N",
+             "no force_N on a push of type \"impulse\" (it applies to \"force\" only)",
+             [&] { return "a non-zero force"; });
   }
 };
 

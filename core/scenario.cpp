@@ -1,179 +1,137 @@
+// The rules that relate several sections of a scenario (the per-section ones are beside their
+// fields in core/*_model.hpp), and the in-memory check that applies them all.
 #include "core/scenario.hpp"
 
 #include <cmath>
-#include <sstream>
-
-#include "core/thruster_allocation.hpp"
 
 #include "core/dmp.hpp"
+#include "core/thruster_allocation.hpp"
 
 namespace valvesim {
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+// Limits of what a run may produce, chosen so that it finishes and fits on a disk:
+// one million 640 x 480 frames (about 3 h of rendering at the measured ~10 ms a frame) ...
+constexpr double kMaxRenderedPixels = 1e6 * 640.0 * 480.0;
+// ... and 10,000 saved PNG frames (about 0.5 kB to 1 MB each at 640 x 480).
+constexpr double kMaxSavedFrames = 1e4;
 
-class Checker {
+class Rules {
  public:
-  void Add(std::string path, std::string message) {
-    issues_.push_back({std::move(path), std::move(message)});
+  template <class F>
+  void Add(bool holds, std::string field, std::string rule, F&& got) {
+    rules_.push_back({holds, std::move(field), std::move(rule), holds ? "" : got()});
   }
-  void Rate(const std::string& path, double dt_s, double rate_hz) {
-    const double steps = 1.0 / (rate_hz * dt_s);
-    if (steps < 1.0 - 1e-9 || std::abs(steps - std::round(steps)) > 1e-6) {
-      Add(path, "must divide the physics rate 1/physics_dt_s = " + Num(1.0 / dt_s) +
-                    " Hz into a whole number of steps, got " + Num(rate_hz) + " Hz (" +
-                    Num(steps) + " steps)");
-    }
+  void Rate(const std::string& field, double dt_s, double rate_hz) {
+    Add(DividesPhysicsRate(dt_s, rate_hz), field, kRateRule,
+        [&] { return RateGot(dt_s, rate_hz); });
   }
-  void Joint(const std::string& path, const JointParams& j) {
-    if (j.continuous) return;
-    if (!(j.min_rad < j.max_rad)) {
-      Add(path + "/max_rad", "must be > min_rad (" + Num(j.min_rad) + "), got " + Num(j.max_rad));
-    } else if (j.initial_rad < j.min_rad || j.initial_rad > j.max_rad) {
-      Add(path + "/initial_rad", "must be within [" + Num(j.min_rad) + ", " + Num(j.max_rad) +
-                                     "], got " + Num(j.initial_rad));
-    }
-  }
-  void UnitVector(const std::string& path, const Vec3& v) {
-    if (std::abs(v.norm() - 1.0) > 1e-6) {
-      Add(path, "must be a unit vector, got norm " + Num(v.norm()));
-    }
-  }
-  std::vector<ScenarioIssue> Take() { return std::move(issues_); }
+  std::vector<ScenarioRule> Take() { return std::move(rules_); }
 
  private:
-  std::vector<ScenarioIssue> issues_;
+  std::vector<ScenarioRule> rules_;
 };
 
+void SensorAndCameraRules(const Scenario& s, Rules* r) {
+  const double dt = s.sim.physics_dt_s;
+  r->Rate("sensors/imu/rate_hz", dt, s.sensors.imu.rate_hz);
+  r->Rate("sensors/dvl/rate_hz", dt, s.sensors.dvl.rate_hz);
+  r->Rate("sensors/depth/rate_hz", dt, s.sensors.depth.rate_hz);
+  r->Rate("camera/rate_hz", dt, s.camera.rate_hz);
+  const double frames = s.sim.duration_s * s.camera.rate_hz;
+  const double pixels = frames * s.camera.width_px * s.camera.height_px;
+  r->Add(s.camera.mode != "render" || pixels <= kMaxRenderedPixels, "camera/rate_hz",
+         "sim.duration_s * camera.rate_hz * width_px * height_px <= 3.07e11 rendered pixels (one "
+         "million 640 x 480 frames)",
+         [&] { return FormatNumber(pixels) + " pixels"; });
+  const int every = s.output.save_frames_every;
+  r->Add(s.camera.mode != "render" || every == 0 || frames / every <= kMaxSavedFrames,
+         "output/save_frames_every",
+         "at most 10000 saved frames (sim.duration_s * camera.rate_hz / save_frames_every)",
+         [&] { return FormatNumber(frames / every) + " frames"; });
+  r->Add(s.camera.mode != "model" || s.sensors.detection_model.max_range_m > s.camera.near_m,
+         "sensors/detection_model/max_range_m",
+         "max_range_m > camera.near_m (or the model never sees the panel)", [&] {
+           return Got("max_range_m", s.sensors.detection_model.max_range_m, "<=", "near_m",
+                      s.camera.near_m);
+         });
+}
+
+void PanelAndArmRules(const Scenario& s, Rules* r) {
+  const int num_valves = static_cast<int>(s.panel.valves.size());
+  r->Add(s.task.valve_index < num_valves, "task/valve_index",
+         "valve_index < the number of panel.valves",
+         [&] { return std::to_string(s.task.valve_index) + " of " + std::to_string(num_valves); });
+  for (int k = 0; k < num_valves; ++k) {
+    const ValveParams& v = s.panel.valves[static_cast<std::size_t>(k)];
+    // The viscous friction is applied explicitly: keep viscous * dt / inertia well below 1.
+    const double needed = 2.0 * v.viscous_Nm_s_rad * s.sim.physics_dt_s;
+    r->Add(v.inertia_kgm2 >= needed, "panel/valves/" + std::to_string(k) + "/inertia_kgm2",
+           "inertia_kgm2 >= 2 * viscous_Nm_s_rad * sim.physics_dt_s (for the explicit viscous "
+           "friction to be stable)",
+           [&] { return Got("inertia_kgm2", v.inertia_kgm2, "<", "the bound", needed); });
+  }
+  const GripperParams& g = s.arm.gripper;
+  const double d = s.panel.crossbar_diameter_m;
+  r->Add(!(g.closed_width_m < g.open_width_m) || (g.closed_width_m < d && d < g.open_width_m),
+         "panel/crossbar_diameter_m",
+         "arm.gripper.closed_width_m < crossbar_diameter_m < arm.gripper.open_width_m (for the "
+         "jaws to close on the cross-bar)",
+         [&] {
+           return FormatNumber(d) + " with jaws from " + FormatNumber(g.closed_width_m) + " to " +
+                  FormatNumber(g.open_width_m);
+         });
+}
+
+void VehicleAndTaskRules(const Scenario& s, Rules* r) {
+  if (!s.vehicle.thrusters.empty()) {
+    const int rank = ControlledRank(s.vehicle.thrusters);
+    r->Add(rank >= 4, "vehicle/thrusters",
+           "thrusters that produce surge, sway, heave and yaw independently (rank 4 of the "
+           "configuration matrix rows X, Y, Z, N)",
+           [&] { return "rank " + std::to_string(rank); });
+  }
+  for (std::size_t i = 0; i < s.perturbations.size(); ++i) {
+    const PushParams& p = s.perturbations[i];
+    r->Add(p.start_s < s.sim.duration_s, "perturbations/" + std::to_string(i) + "/start_s",
+           "start_s < sim.duration_s",
+           [&] { return Got("start_s", p.start_s, ">=", "duration_s", s.sim.duration_s); });
+  }
+  for (const DmpParamIssue& issue : DmpParamIssues(s.dmp)) {
+    r->Add(false, "dmp/" + issue.field, issue.message, [] { return ""; });
+  }
+  r->Add(!s.demonstrations.files.empty() || s.demonstrations.pilot_count >= 1,
+         "demonstrations/pilot_count", "pilot_count >= 1 when demonstrations.files is empty",
+         [&] { return std::to_string(s.demonstrations.pilot_count); });
+}
+
 }  // namespace
+
+bool DividesPhysicsRate(double physics_dt_s, double rate_hz) {
+  const double steps = 1.0 / (rate_hz * physics_dt_s);
+  return std::isfinite(steps) && steps >= 1.0 - 1e-9 && std::abs(steps - std::round(steps)) <= 1e-6;
+}
+
+std::string RateGot(double physics_dt_s, double rate_hz) {
+  return FormatNumber(rate_hz) + " Hz (" + FormatNumber(1.0 / (rate_hz * physics_dt_s)) +
+         " steps of " + FormatNumber(physics_dt_s) + " s)";
+}
+
+std::vector<ScenarioRule> CrossSectionRules(const Scenario& s) {
+  Rules r;
+  SensorAndCameraRules(s, &r);
+  PanelAndArmRules(s, &r);
+  VehicleAndTaskRules(s, &r);
+  return r.Take();
+}
 
 std::int64_t StepsPerPeriod(double physics_dt_s, double rate_hz) {
   return static_cast<std::int64_t>(std::llround(1.0 / (rate_hz * physics_dt_s)));
 }
 
 std::vector<ScenarioIssue> ValidateScenario(const Scenario& s) {
-  Checker c;
-  const double dt = s.sim.physics_dt_s;
-  c.Rate("/sim/control_rate_hz", dt, s.sim.control_rate_hz);
-  c.Rate("/sim/log_rate_hz", dt, s.sim.log_rate_hz);
-  c.Rate("/sensors/imu/rate_hz", dt, s.sensors.imu.rate_hz);
-  c.Rate("/sensors/dvl/rate_hz", dt, s.sensors.dvl.rate_hz);
-  c.Rate("/sensors/depth/rate_hz", dt, s.sensors.depth.rate_hz);
-  c.Rate("/camera/rate_hz", dt, s.camera.rate_hz);
-
-  const int num_valves = static_cast<int>(s.panel.valves.size());
-  if (s.task.valve_index >= num_valves) {
-    c.Add("/task/valve_index", "must be < " + std::to_string(num_valves) +
-                                   " (the number of panel.valves), got " +
-                                   std::to_string(s.task.valve_index));
-  }
-  for (int k = 0; k < num_valves; ++k) {
-    const ValveParams& v = s.panel.valves[static_cast<std::size_t>(k)];
-    const std::string path = "/panel/valves/" + std::to_string(k);
-    if (std::abs(v.position_P_m.x()) > s.panel.width_m / 2 ||
-        std::abs(v.position_P_m.y()) > s.panel.height_m / 2) {
-      c.Add(path + "/position_P_m", "must lie on the panel face (|x| <= width/2, |y| <= height/2)");
-    }
-    if (v.has_end_stops && !(v.min_angle_deg < v.max_angle_deg)) {
-      c.Add(path + "/max_angle_deg", "must be > min_angle_deg when has_end_stops");
-    } else if (v.has_end_stops &&
-               (v.initial_angle_deg < v.min_angle_deg || v.initial_angle_deg > v.max_angle_deg)) {
-      c.Add(path + "/initial_angle_deg", "must lie within the end stops [" + Num(v.min_angle_deg) +
-                                             ", " + Num(v.max_angle_deg) + "] deg, got " +
-                                             Num(v.initial_angle_deg));
-    }
-    // The viscous friction is applied explicitly: keep viscous * dt / inertia well below 1.
-    if (v.viscous_Nm_s_rad * dt > 0.5 * v.inertia_kgm2) {
-      c.Add(path + "/inertia_kgm2",
-            "must be >= 2 * viscous_Nm_s_rad * sim.physics_dt_s = " +
-                Num(2.0 * v.viscous_Nm_s_rad * dt) +
-                " kg m^2 for the explicit viscous friction to be stable, got " + Num(v.inertia_kgm2));
-    }
-  }
-
-  c.Joint("/arm/slew", s.arm.slew);
-  c.Joint("/arm/elevation", s.arm.elevation);
-  c.Joint("/arm/elbow", s.arm.elbow);
-  c.Joint("/arm/roll", s.arm.roll);
-  if (!(s.arm.gripper.closed_width_m < s.arm.gripper.open_width_m)) {
-    c.Add("/arm/gripper/closed_width_m", "must be < open_width_m");
-  } else if (!(s.arm.gripper.closed_width_m < s.panel.crossbar_diameter_m &&
-               s.panel.crossbar_diameter_m < s.arm.gripper.open_width_m)) {
-    c.Add("/panel/crossbar_diameter_m",
-          "must lie between arm.gripper.closed_width_m (" + Num(s.arm.gripper.closed_width_m) +
-              ") and open_width_m (" + Num(s.arm.gripper.open_width_m) +
-              ") for the jaws to close on the cross-bar, got " + Num(s.panel.crossbar_diameter_m));
-  }
-
-  const Vec3& ma = s.vehicle.added_mass_kg;
-  if (ma.x() != ma.y() || ma.x() != ma.z()) {
-    c.Add("/vehicle/added_mass_kg",
-          "must be equal on the three axes (isotropic added mass is modelled exactly; see "
-          "sim/world.hpp)");
-  }
-  const Vec3& ia = s.vehicle.added_inertia_kgm2;
-  if (ia.x() != ia.y() || ia.x() != ia.z()) {
-    c.Add("/vehicle/added_inertia_kgm2", "must be equal on the three axes");
-  }
-  if (s.vehicle.thrusters.empty()) {
-    c.Add("/vehicle/thrusters", "must hold at least one thruster");
-  } else if (const int rank = ControlledRank(s.vehicle.thrusters); rank < 4) {
-    c.Add("/vehicle/thrusters", "must produce surge, sway, heave and yaw independently (rank 4 "
-                                "of the configuration matrix rows X, Y, Z, N), got rank " +
-                                    std::to_string(rank));
-  }
-  for (std::size_t i = 0; i < s.vehicle.thrusters.size(); ++i) {
-    const std::string& name = s.vehicle.thrusters[i].name;
-    const std::string path = "/vehicle/thrusters/" + std::to_string(i) + "/name";
-    if (name.empty() || name.size() > 32 ||
-        name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos) {
-      c.Add(path, "must be 1-32 characters of a-z, 0-9 and _ (it names a trajectory column), got \"" +
-                      name + "\"");
-    }
-    for (std::size_t j = 0; j < i; ++j) {
-      if (s.vehicle.thrusters[j].name == name) c.Add(path, "must be unique, \"" + name + "\" repeats");
-    }
-    c.UnitVector("/vehicle/thrusters/" + std::to_string(i) + "/direction_B",
-                 s.vehicle.thrusters[i].direction_B);
-  }
-
-  for (std::size_t i = 0; i < s.perturbations.size(); ++i) {
-    const PushParams& p = s.perturbations[i];
-    const std::string path = "/perturbations/" + std::to_string(i);
-    if (p.start_s >= s.sim.duration_s) {
-      c.Add(path + "/start_s", "must be before sim.duration_s (" + Num(s.sim.duration_s) +
-                                   " s), got " + Num(p.start_s));
-    }
-    if (p.type == "force" && !p.impulse_Ns.isZero()) {
-      c.Add(path + "/impulse_Ns", "applies to type \"impulse\" only; this push is a force");
-    }
-    if (p.type == "impulse" && !p.force_N.isZero()) {
-      c.Add(path + "/force_N", "applies to type \"force\" only; this push is an impulse");
-    }
-  }
-
-  if (!(s.camera.near_m < s.camera.far_m)) c.Add("/camera/far_m", "must be > near_m");
-  if (s.camera.mode == "model" &&
-      !(s.sensors.detection_model.max_range_m > s.camera.near_m)) {
-    c.Add("/sensors/detection_model/max_range_m",
-          "must be > camera.near_m (" + Num(s.camera.near_m) +
-              " m) or the model never sees the panel, got " +
-              Num(s.sensors.detection_model.max_range_m));
-  }
-
-  for (const DmpParamIssue& issue : DmpParamIssues(s.dmp)) {
-    c.Add("/dmp/" + issue.field, issue.message);
-  }
-  if (s.demonstrations.files.empty() && s.demonstrations.pilot_count < 1) {
-    c.Add("/demonstrations/pilot_count",
-          "`demonstrations.pilot_count >= 1` when demonstrations.files is empty, got " +
-              std::to_string(s.demonstrations.pilot_count));
-  }
-  return c.Take();
+  Scenario copy = s;  // Serialize takes a mutable struct; the checker only reads
+  return FieldChecker::Check(copy);
 }
 
 }  // namespace valvesim

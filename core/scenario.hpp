@@ -10,9 +10,9 @@
 #include "core/arm_model.hpp"
 #include "core/camera_model.hpp"
 #include "core/controller_model.hpp"
-#include "core/navigation_model.hpp"
 #include "core/demonstration.hpp"
 #include "core/dmp_model.hpp"
+#include "core/navigation_model.hpp"
 #include "core/panel_model.hpp"
 #include "core/perturbation_model.hpp"
 #include "core/sensor_model.hpp"
@@ -23,12 +23,21 @@
 
 namespace valvesim {
 
+/// A rate that divides the physics rate 1/physics_dt_s into a whole number (>= 1) of steps.
+bool DividesPhysicsRate(double physics_dt_s, double rate_hz);
+/// What such a rate gives: "3 Hz (333.333 steps of 0.001 s)".
+std::string RateGot(double physics_dt_s, double rate_hz);
+inline constexpr const char* kRateRule =
+    "a rate that divides the physics rate 1/sim.physics_dt_s into a whole number of steps (so "
+    "the physics step is at most its period)";
+inline constexpr double kMaxLogRows = 1e6;
+
 struct SimParams {
-  double physics_dt_s = 0.001;   // the one fixed step; every rate divides 1 / physics_dt_s
-  double duration_s = 60.0;      // end of the run (the task's timeout)
+  double physics_dt_s = 0.001;  // the one fixed step; every rate divides 1 / physics_dt_s
+  double duration_s = 60.0;     // end of the run (the task's timeout)
   double control_rate_hz = 20.0;
-  double log_rate_hz = 10.0;     // rows of trajectory.csv
-  int solver_iterations = 30;    // Bullet constraint solver (PGS) iterations per step
+  double log_rate_hz = 10.0;   // rows of trajectory.csv
+  int solver_iterations = 30;  // Bullet constraint solver (PGS) iterations per step
 
   template <class A>
   void Serialize(A* a) {
@@ -37,21 +46,31 @@ struct SimParams {
     a->Visit("duration_s", &duration_s,
              {.doc = "simulated time limit, s", .min = 0.0, .max = 36000.0, .exclusive_min = true});
     a->Visit("control_rate_hz", &control_rate_hz,
-             {.doc = "controller rate, Hz", .min = 0.0, .exclusive_min = true});
-    a->Visit("log_rate_hz", &log_rate_hz,
-             {.doc = "trajectory.csv row rate, Hz", .min = 0.0, .exclusive_min = true});
+             {.doc = "controller rate, Hz", .min = 0.0, .max = 1000.0, .exclusive_min = true});
+    a->Visit(
+        "log_rate_hz", &log_rate_hz,
+        {.doc = "trajectory.csv row rate, Hz", .min = 0.0, .max = 1000.0, .exclusive_min = true});
     a->Visit("solver_iterations", &solver_iterations,
              {.doc = "constraint solver iterations per physics step (joint servos, grasp, "
                      "contacts)",
-              .min = 1, .max = 1000});
+              .min = 1,
+              .max = 1000});
+    a->Check(DividesPhysicsRate(physics_dt_s, control_rate_hz), "control_rate_hz", kRateRule,
+             [&] { return RateGot(physics_dt_s, control_rate_hz); });
+    a->Check(DividesPhysicsRate(physics_dt_s, log_rate_hz), "log_rate_hz", kRateRule,
+             [&] { return RateGot(physics_dt_s, log_rate_hz); });
+    // trajectory.csv: about 2 kB a row (rows of ~110 numbers); 1e6 rows are 2 GB.
+    a->Check(duration_s * log_rate_hz <= kMaxLogRows, "log_rate_hz",
+             "duration_s * log_rate_hz <= 1e6 rows of trajectory.csv",
+             [&] { return FormatNumber(duration_s * log_rate_hz) + " rows"; });
   }
 };
 
 /// Collisions of the vehicle, arm and jaws with the panel and its valves.
 struct ContactParams {
-  double friction = 0.5;             // Coulomb coefficient of every contact
+  double friction = 0.5;  // Coulomb coefficient of every contact
   double restitution = 0.0;
-  double event_impulse_Ns = 0.5;     // a contact whose impulse in one step exceeds this is an event
+  double event_impulse_Ns = 0.5;  // a contact whose impulse in one step exceeds this is an event
 
   template <class A>
   void Serialize(A* a) {
@@ -65,51 +84,57 @@ struct ContactParams {
 };
 
 struct TaskParams {
-  int valve_index = 1;                     // which valve of panel.valves to turn
-  double turn_deg = 90.0;                  // how far to turn it (signed, about z_V)
-  double grasp_position_tolerance_m = 0.012;   // E (between the jaws) to the grasp point V
-  double grasp_angle_tolerance_deg = 12.0;     // jaws to cross-bar alignment
-  double wait_for_valve_timeout_s = 20.0;  // no panel landmark by then: lost_valve
-  double grasp_trigger_distance_m = 0.006; // close when the estimated |p_VE| is below this ...
-  double grasp_settle_s = 0.5;             // ... for this long, once the reach has played out
-  double reach_timeout_s = 30.0;           // after the DMP played out, give up reaching then
-  double turn_rate_rad_s = 0.3;            // wrist roll rate while turning
-  double turn_tolerance_deg = 5.0;         // turned this close to turn_deg counts as turned
-  double collision_impulse_Ns = 20.0;      // a contact impulse above this aborts: collision
+  int valve_index = 1;                        // which valve of panel.valves to turn
+  double turn_deg = 90.0;                     // how far to turn it (signed, about z_V)
+  double grasp_position_tolerance_m = 0.012;  // E (between the jaws) to the grasp point V
+  double grasp_angle_tolerance_deg = 12.0;    // jaws to cross-bar alignment
+  double wait_for_valve_timeout_s = 20.0;     // no panel landmark by then: lost_valve
+  double grasp_trigger_distance_m = 0.006;    // close when the estimated |p_VE| is below this ...
+  double grasp_settle_s = 0.5;                // ... for this long, once the reach has played out
+  double reach_timeout_s = 30.0;              // after the DMP played out, give up reaching then
+  double turn_rate_rad_s = 0.3;               // wrist roll rate while turning
+  double turn_tolerance_deg = 5.0;            // turned this close to turn_deg counts as turned
+  double collision_impulse_Ns = 20.0;         // a contact impulse above this aborts: collision
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("valve_index", &valve_index, {.doc = "index into panel.valves", .min = 0});
-    a->Visit("turn_deg", &turn_deg, {.doc = "signed turn about z_V, deg", .min = -720.0, .max = 720.0});
+    a->Visit("turn_deg", &turn_deg,
+             {.doc = "signed turn about z_V, deg", .min = -720.0, .max = 720.0});
     a->Visit("grasp_position_tolerance_m", &grasp_position_tolerance_m,
              {.doc = "closing the gripper grasps only within this distance, m", .min = 0.0});
     a->Visit("grasp_angle_tolerance_deg", &grasp_angle_tolerance_deg,
              {.doc = "... and within this angle of the cross-bar, deg", .min = 0.0, .max = 90.0});
     a->Visit("wait_for_valve_timeout_s", &wait_for_valve_timeout_s,
-             {.doc = "abort with lost_valve if the panel is not found by then, s", .min = 0.0,
+             {.doc = "abort with lost_valve if the panel is not found by then, s",
+              .min = 0.0,
               .exclusive_min = true});
     a->Visit("grasp_trigger_distance_m", &grasp_trigger_distance_m,
              {.doc = "close the gripper when the estimated E-to-valve distance is below this, m",
-              .min = 0.0, .exclusive_min = true});
+              .min = 0.0,
+              .exclusive_min = true});
     a->Visit("grasp_settle_s", &grasp_settle_s,
              {.doc = "... held for this long after the DMP has played out, s", .min = 0.0});
     a->Visit("reach_timeout_s", &reach_timeout_s,
              {.doc = "time allowed after the DMP has played out to satisfy the trigger, s",
-              .min = 0.0, .exclusive_min = true});
+              .min = 0.0,
+              .exclusive_min = true});
     a->Visit("turn_rate_rad_s", &turn_rate_rad_s,
-             {.doc = "wrist roll rate while turning the valve, rad/s", .min = 0.0,
+             {.doc = "wrist roll rate while turning the valve, rad/s",
+              .min = 0.0,
               .exclusive_min = true});
     a->Visit("turn_tolerance_deg", &turn_tolerance_deg,
              {.doc = "a turn within this of turn_deg succeeds, deg", .min = 0.0, .max = 90.0});
     a->Visit("collision_impulse_Ns", &collision_impulse_Ns,
              {.doc = "a contact impulse in one step above this aborts the run (collision), N s",
-              .min = 0.0, .exclusive_min = true});
+              .min = 0.0,
+              .exclusive_min = true});
   }
 };
 
 struct OutputParams {
   bool trajectory_csv = true;
-  int save_frames_every = 0;   // write every N-th camera frame as PNG (0 = never)
+  int save_frames_every = 0;  // write every N-th camera frame as PNG (0 = never)
 
   template <class A>
   void Serialize(A* a) {
@@ -119,6 +144,21 @@ struct OutputParams {
               .min = 0});
   }
 };
+
+struct Scenario;
+
+/// A rule relating several sections, as the field lists state theirs (core/serialize.hpp).
+struct ScenarioRule {
+  bool holds = true;
+  std::string field;  // JSON pointer without the leading "/", e.g. "camera/rate_hz"
+  std::string rule;   // what must hold
+  std::string got;    // what was found (or "" when `rule` is the whole message)
+};
+
+/// Every rule that spans sections (rates of the sensors and the camera, the valve index, the
+/// gripper on the cross-bar, thruster rank, output sizes, the DMP's own checks, ...), whether
+/// it holds or not. Scenario::Serialize states them after its fields.
+std::vector<ScenarioRule> CrossSectionRules(const Scenario& s);
 
 struct Scenario {
   std::string name = "nominal";
@@ -156,7 +196,7 @@ struct Scenario {
     a->Visit("panel", &panel, {.doc = "valve panel pose and valves"});
     a->Visit("contacts", &contacts, {.doc = "collisions with the panel and valves"});
     a->Visit("task", &task, {.doc = "which valve, how far, grasp tolerances"});
-    a->Visit("perturbations", &perturbations, {.doc = "scheduled pushes"});
+    a->Visit("perturbations", &perturbations, {.doc = "scheduled pushes", .max_items = 1000});
     a->Visit("current", &current, {.doc = "water current"});
     a->Visit("sensors", &sensors, {.doc = "navigation sensors"});
     a->Visit("navigation", &navigation, {.doc = "EKF-SLAM: process noise, gates, initial fix"});
@@ -169,17 +209,17 @@ struct Scenario {
              {.doc = "hierarchical end-effector controller: arm and vehicle levels"});
     a->Visit("pilot", &pilot, {.doc = "simulated teleoperator recording demonstrations"});
     a->Visit("output", &output, {.doc = "optional outputs"});
+    for (const ScenarioRule& r : CrossSectionRules(*this)) {
+      a->Check(r.holds, r.field, r.rule, [&] { return r.got; });
+    }
   }
 };
 
-/// A violated cross-field constraint: the JSON path it concerns and what is wrong.
-struct ScenarioIssue {
-  std::string path;     // JSON pointer, e.g. "/task/valve_index"
-  std::string message;  // e.g. "must be < 4 (the number of panel.valves), got 7"
-};
+/// A violated bound or rule: the JSON path it concerns and what is wrong.
+using ScenarioIssue = FieldIssue;
 
-/// Checks constraints that span fields (rates dividing the physics rate, indices in range,
-/// limits ordered, ...). Field-local ranges are checked by the loader. Never throws.
+/// Checks a scenario built in memory exactly as the loader checks a file: every field's bounds
+/// and options and every rule of the field lists (core/serialize.hpp). Never throws.
 std::vector<ScenarioIssue> ValidateScenario(const Scenario& s);
 
 /// Number of physics steps per period of a task at `rate_hz` (rate must divide 1/dt exactly;

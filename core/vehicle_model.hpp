@@ -11,6 +11,7 @@
 //     added masses (the loader requires it); the inertial mass in surge, sway and heave is
 //     mass_kg + added_mass_kg + the arm links' masses;
 //   - damping acts on the velocity of the B origin relative to the water current.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,12 @@ struct ThrusterParams {
     a->Visit("time_constant_s", &time_constant_s,
              {.doc = "first-order lag command -> thrust, s", .min = 0.0});
     a->Visit("noise_std_N", &noise_std_N, {.doc = "white thrust noise std, N", .min = 0.0});
+    a->Check(!name.empty() && name.size() <= 32 &&
+                 name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos,
+             "name", "1-32 characters of a-z, 0-9 and _ (it names a trajectory column)",
+             [&] { return Cat("\"", name.substr(0, 40), "\""); });
+    a->Check(std::abs(direction_B.norm() - 1.0) <= 1e-6, "direction_B", "a unit vector",
+             [&] { return Cat("norm ", FormatNumber(direction_B.norm())); });
   }
 };
 
@@ -90,7 +97,8 @@ struct VehicleParams {
     a->Visit("quadratic_damping", &quadratic_damping,
              {.doc = "quadratic damping on (u, v, w, p, q, r): N/(m/s)^2 and N m/(rad/s)^2",
               .min = 0.0, .fixed_size = true});
-    a->Visit("thrusters", &thrusters, {.doc = "thruster layout (default: Girona500's five)"});
+    a->Visit("thrusters", &thrusters,
+             {.doc = "thruster layout (default: Girona500's five)", .max_items = 32});
     a->Visit("water_density_kg_m3", &water_density_kg_m3,
              {.doc = "sea water density, kg/m^3", .min = 900.0, .max = 1100.0});
     a->Visit("gravity_m_s2", &gravity_m_s2, {.doc = "gravity, m/s^2", .min = 0.0});
@@ -107,6 +115,21 @@ struct VehicleParams {
              {.doc = "initial vehicle position in W (NED), m"});
     a->Visit("initial_rpy_deg", &initial_rpy_deg,
              {.doc = "initial roll, pitch, yaw of B in W, deg", .min = -360.0, .max = 360.0});
+    // Added mass is modelled exactly only when isotropic (see sim/world.hpp).
+    a->Check(added_mass_kg.x() == added_mass_kg.y() && added_mass_kg.x() == added_mass_kg.z(),
+             "added_mass_kg", "equal values on the three axes (isotropic added mass)",
+             [&] { return VectorText(added_mass_kg); });
+    a->Check(added_inertia_kgm2.x() == added_inertia_kgm2.y() &&
+                 added_inertia_kgm2.x() == added_inertia_kgm2.z(),
+             "added_inertia_kgm2", "equal values on the three axes",
+             [&] { return VectorText(added_inertia_kgm2); });
+    a->Check(!thrusters.empty(), "thrusters", "at least one thruster", [] { return "none"; });
+    for (std::size_t i = 0; i < thrusters.size(); ++i) {
+      bool unique = true;
+      for (std::size_t j = 0; j < i; ++j) unique = unique && thrusters[j].name != thrusters[i].name;
+      a->Check(unique, Cat("thrusters/", std::to_string(i), "/name"), "a name no other thruster has",
+               [&] { return Cat("\"", thrusters[i].name, "\" again"); });
+    }
   }
 };
 

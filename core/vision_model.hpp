@@ -75,7 +75,8 @@ struct VisionParams {
     a->Visit("min_inliers", &min_inliers, {.doc = "homography inliers needed to detect", .min = 4});
     a->Visit("ransac_threshold_px", &ransac_threshold_px,
              {.doc = "RANSAC reprojection threshold, px", .min = 0.1});
-    a->Visit("ransac_iterations", &ransac_iterations, {.doc = "RANSAC iterations", .min = 10});
+    a->Visit("ransac_iterations", &ransac_iterations,
+             {.doc = "RANSAC iterations", .min = 10, .max = 100000});
     a->Visit("max_reprojection_rms_px", &max_reprojection_rms_px,
              {.doc = "reject a pose whose inlier RMS exceeds this, px", .min = 0.1});
     a->Visit("min_inlier_spread", &min_inlier_spread,
@@ -86,6 +87,8 @@ struct VisionParams {
              {.doc = "covariance: factor on sigma^2 (J^T J)^-1", .min = 1.0});
     a->Visit("canny_low", &canny_low, {.doc = "valve angle: Canny low threshold", .min = 0.0});
     a->Visit("canny_high", &canny_high, {.doc = "valve angle: Canny high threshold", .min = 0.0});
+    a->Check(canny_low <= canny_high, "canny_high", "canny_high >= canny_low",
+             [&] { return Got("canny_high", canny_high, "<", "canny_low", canny_low); });
     a->Visit("hough_threshold", &hough_threshold,
              {.doc = "valve angle: HoughLinesP accumulator threshold", .min = 1});
     a->Visit("min_line_fraction", &min_line_fraction,

@@ -1,15 +1,12 @@
 #include "scenarios/demonstration_io.hpp"
 
-#include <unistd.h>
-
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <stdexcept>
-#include <system_error>
 #include <vector>
 
+#include "scenarios/output_files.hpp"
 #include "scenarios/scenario_io.hpp"
 
 namespace valvesim {
@@ -137,8 +134,15 @@ class CsvParser {
       const std::string_view f = fields[static_cast<std::size_t>(c)];
       double x = 0.0;
       const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), x);
+      const double limit = c == 0   ? kMaxDemonstrationTime_s
+                           : c <= 3 ? kMaxDemonstrationPosition_m
+                                    : kMaxDemonstrationAngle_rad;
       if (f.empty() || ec != std::errc() || ptr != f.data() + f.size() || !std::isfinite(x)) {
         Error(Where(line_no, c + 1), "expected a finite number, got " + Quote(f));
+        ok = false;
+      } else if (std::abs(x) > limit) {
+        Error(Where(line_no, c + 1), "expected a number in [-" + ShortestDecimal(limit) + ", " +
+                                         ShortestDecimal(limit) + "], got " + Quote(f));
         ok = false;
       }
       v[static_cast<std::size_t>(c)] = x;
@@ -147,6 +151,12 @@ class CsvParser {
     if (!d->t_s.empty() && !(v[0] > d->t_s.back())) {
       Error(Where(line_no, 1), "expected a time > " + ShortestDecimal(d->t_s.back()) +
                                    " (time must increase strictly), got " + ShortestDecimal(v[0]));
+      return;
+    }
+    if (!d->t_s.empty() && v[0] - d->t_s.front() > kMaxDemonstrationDuration_s) {
+      Error(Where(line_no, 1),
+            "expected a demonstration of at most " + ShortestDecimal(kMaxDemonstrationDuration_s) +
+                " s, got a time " + ShortestDecimal(v[0] - d->t_s.front()) + " s after the first");
       return;
     }
     d->t_s.push_back(v[0]);
@@ -200,28 +210,7 @@ void WriteDemonstrationCsv(const std::filesystem::path& file, const Demonstratio
 }
 
 void WriteTextFileAtomic(const std::filesystem::path& file, std::string_view text) {
-  std::string name = ".";
-  name += file.filename().string();
-  name += ".tmp";
-  name += std::to_string(::getpid());
-  const std::filesystem::path tmp = file.parent_path() / name;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw std::runtime_error("cannot write " + file.string());
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error("cannot write " + file.string() + ": " + ec.message());
-  }
+  WriteFileAtomically(file, text);
 }
 
 }  // namespace valvesim

@@ -19,6 +19,18 @@
 
 namespace valvesim {
 
+/// Hard limits of a demonstration file, checked as it is read (files are also at most
+/// kMaxInputFileBytes, scenarios/scenario_io.hpp):
+///  - its duration (last time minus first): an hour, 24 times the pilot's timeout; learning and
+///    `learn`'s summary rollout step through it at the control rate;
+///  - |position| per axis: 100 m, far beyond any arm's reach of the valve;
+///  - |angle|: 1000 rad (159 turns, unwrapped); |time|: 1e6 s.
+/// Bounded values keep the least squares of learning finite (squares of 1e300 overflow).
+inline constexpr double kMaxDemonstrationDuration_s = 3600.0;
+inline constexpr double kMaxDemonstrationPosition_m = 100.0;
+inline constexpr double kMaxDemonstrationAngle_rad = 1000.0;
+inline constexpr double kMaxDemonstrationTime_s = 1e6;
+
 /// The header row, without line end.
 inline constexpr std::string_view kDemonstrationCsvHeader =
     "t_s,x_VE_V_m,y_VE_V_m,z_VE_V_m,roll_VE_rad,pitch_VE_rad,yaw_VE_rad";
@@ -37,11 +49,11 @@ Demonstration ParseDemonstrationCsv(std::string_view text, const std::string& so
 std::string DemonstrationCsvText(const Demonstration& d);
 
 /// Writes DemonstrationCsvText(d) to `file` atomically. Throws std::invalid_argument for a
-/// malformed `d`, std::runtime_error (naming the file) on I/O failure.
+/// malformed `d`, OutputError (scenarios/output_files.hpp, naming the file) on I/O failure.
 void WriteDemonstrationCsv(const std::filesystem::path& file, const Demonstration& d);
 
 /// Writes `text` to a hidden temporary beside `file`, then renames it into place, so readers
-/// see the old content or the new, never a part. Throws std::runtime_error naming the file.
+/// see the old content or the new, never a part (WriteFileAtomically). Throws OutputError.
 void WriteTextFileAtomic(const std::filesystem::path& file, std::string_view text);
 
 }  // namespace valvesim

@@ -1,6 +1,7 @@
 #include "scenarios/json_archive.hpp"
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -28,7 +29,109 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+std::string EscapePointerToken(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+// Thrown from the parser callback to stop at the nesting limit.
+struct TooDeep {};
+
+// Tracks where the parser is (a JSON pointer) and the keys seen in each open object.
+class DuplicateKeyFinder {
+ public:
+  explicit DuplicateKeyFinder(std::vector<LoadError>* errors) : errors_(errors) {}
+
+  bool operator()(int depth, Json::parse_event_t event, Json& parsed) {
+    using E = Json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        if (depth >= kMaxJsonDepth) throw TooDeep{};
+        stack_.push_back({event == E::array_start, 0, "", {}});
+        break;
+      case E::key: {
+        Frame& top = stack_.back();
+        top.key = parsed.get<std::string>();
+        if (std::find(top.keys.begin(), top.keys.end(), top.key) != top.keys.end()) {
+          errors_->push_back({Pointer(), "duplicate key \"" + top.key +
+                                             "\": expected each key once in an object (a "
+                                             "second value would silently replace the first)"});
+        } else {
+          top.keys.push_back(top.key);
+        }
+        break;
+      }
+      case E::object_end:
+      case E::array_end:
+        stack_.pop_back();
+        Advance();
+        break;
+      case E::value:
+        Advance();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t index;
+    std::string key;
+    std::vector<std::string> keys;
+  };
+  void Advance() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+  }
+  std::string Pointer() const {
+    std::string p;
+    for (const Frame& f : stack_) {
+      p += "/" + (f.array ? std::to_string(f.index) : EscapePointerToken(f.key));
+    }
+    return p;
+  }
+
+  std::vector<LoadError>* errors_;
+  std::vector<Frame> stack_;
+};
+
+// nlohmann's message reads "[json.exception.parse_error.101] parse error at line 3, ...".
+std::string WithoutPrefix(const std::string& what) {
+  const auto pos = what.find("] ");
+  return what.substr(pos == std::string::npos ? 0 : pos + 2);
+}
+
 }  // namespace
+
+std::optional<Json> ParseJsonStrict(std::string_view text, std::vector<LoadError>* errors) {
+  const std::size_t before = errors->size();
+  DuplicateKeyFinder finder(errors);
+  Json j;
+  try {
+    j = Json::parse(text.begin(), text.end(), std::ref(finder));
+  } catch (const TooDeep&) {
+    errors->push_back({"", "expected a document nested at most " + std::to_string(kMaxJsonDepth) +
+                               " levels deep, got a deeper one"});
+  } catch (const Json::out_of_range& e) {
+    // 406: a number literal beyond a double's range, e.g. 1e999.
+    errors->push_back({"", "expected numbers within a double's range (about +-1.8e308): " +
+                               WithoutPrefix(e.what())});
+  } catch (const Json::exception& e) {
+    errors->push_back({"", "invalid JSON: " + WithoutPrefix(e.what())});
+  }
+  if (errors->size() != before) return std::nullopt;
+  return j;
+}
 
 std::string Describe(const Json& j) {
   std::string text;
@@ -51,15 +154,30 @@ std::string Describe(const Json& j) {
 
 std::string ExpectedNumber(const FieldInfo& info, bool integer) {
   std::string s = integer ? "an integer" : "a number";
-  if (info.min && info.max) {
-    s += " in " + std::string(info.exclusive_min ? "(" : "[") + Num(*info.min) + ", " +
-         Num(*info.max) + (info.exclusive_max ? ")" : "]");
-  } else if (info.min) {
-    s += (info.exclusive_min ? " > " : " >= ") + Num(*info.min);
-  } else if (info.max) {
-    s += (info.exclusive_max ? " < " : " <= ") + Num(*info.max);
-  }
+  s += " in " + std::string(info.lower_exclusive() ? "(" : "[") + Num(info.lower()) + ", " +
+       Num(info.upper()) + (info.upper_exclusive() ? ")" : "]");
   return s;
+}
+
+std::string InputFileProblem(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec == std::errc::too_many_symbolic_link_levels) {
+    return "expected a readable file, got a symbolic link loop: " + path.string();
+  }
+  if (st.type() == fs::file_type::not_found || ec == std::errc::no_such_file_or_directory ||
+      ec == std::errc::not_a_directory) {
+    return "file not found: " + path.string();
+  }
+  if (ec) return "cannot read " + path.string() + ": " + ec.message();
+  if (st.type() == fs::file_type::directory) {
+    return "expected a file, got a folder: " + path.string();
+  }
+  if (st.type() != fs::file_type::regular) {
+    return "expected a regular file, got a device, pipe or socket: " + path.string();
+  }
+  return "";
 }
 
 std::string ClosestName(const std::string& name, const std::vector<std::string>& known) {
@@ -77,13 +195,18 @@ std::string ClosestName(const std::string& name, const std::vector<std::string>&
 
 bool JsonReader::CheckNumber(const std::string& p, double v, const FieldInfo& info, bool integer,
                              const Json& j) {
-  const bool below = info.min && (info.exclusive_min ? v <= *info.min : v < *info.min);
-  const bool above = info.max && (info.exclusive_max ? v >= *info.max : v > *info.max);
-  if (!std::isfinite(v) || below || above) {
+  if (!info.Accepts(v)) {
     Error(p, "expected " + ExpectedNumber(info, integer) + ", got " + Describe(j));
     return false;
   }
   return true;
+}
+
+bool JsonReader::CheckCount(const Json& j, const std::string& p, const FieldInfo& info) {
+  if (!info.max_items || j.size() <= *info.max_items) return true;
+  Error(p, "expected at most " + std::to_string(*info.max_items) + " entries, got " +
+               std::to_string(j.size()));
+  return false;
 }
 
 void JsonReader::ReadValue(const Json& j, const std::string& p, double* v, const FieldInfo& info) {
@@ -140,8 +263,8 @@ void JsonReader::ReadValue(const Json& j, const std::string& p, std::string* v,
     std::filesystem::path path(s);
     if (path.is_relative()) path = base_dir_ / path;
     path = path.lexically_normal();
-    if (!std::filesystem::is_regular_file(path)) {
-      Error(p, "file not found: " + path.string());
+    if (const std::string problem = InputFileProblem(path); !problem.empty()) {
+      Error(p, problem);
       return;
     }
     s = path.string();
@@ -189,6 +312,7 @@ void JsonReader::ReadValue(const Json& j, const std::string& p, std::vector<doub
     Error(p, "expected an array of numbers, got " + Describe(j));
     return;
   }
+  if (!CheckCount(j, p, info)) return;
   const int n = static_cast<int>(j.size());
   if (info.fixed_size && n != static_cast<int>(v->size())) {
     Error(p, "expected an array of " + std::to_string(v->size()) + " numbers, got " + Describe(j));
@@ -204,6 +328,7 @@ void JsonReader::ReadValue(const Json& j, const std::string& p, std::vector<std:
     Error(p, "expected an array of strings, got " + Describe(j));
     return;
   }
+  if (!CheckCount(j, p, info)) return;
   std::vector<std::string> out(j.size());
   bool ok = true;
   for (std::size_t i = 0; i < j.size(); ++i) {
@@ -216,8 +341,8 @@ void JsonReader::ReadValue(const Json& j, const std::string& p, std::vector<std:
 
 Json SchemaWriter::NumberSchema(const FieldInfo& info, const char* type) {
   Json s = {{"type", type}};
-  if (info.min) s[info.exclusive_min ? "exclusiveMinimum" : "minimum"] = *info.min;
-  if (info.max) s[info.exclusive_max ? "exclusiveMaximum" : "maximum"] = *info.max;
+  s[info.lower_exclusive() ? "exclusiveMinimum" : "minimum"] = info.lower();
+  s[info.upper_exclusive() ? "exclusiveMaximum" : "maximum"] = info.upper();
   return s;
 }
 
@@ -227,11 +352,13 @@ Json SchemaWriter::FieldSchema(const std::string&, const FieldInfo& info) {
   return s;
 }
 
-Json SchemaWriter::ArraySchema(Json items, int size) {
+Json SchemaWriter::ArraySchema(Json items, int size, std::optional<std::size_t> max_items) {
   Json s = {{"type", "array"}, {"items", std::move(items)}};
   if (size >= 0) {
     s["minItems"] = size;
     s["maxItems"] = size;
+  } else if (max_items) {
+    s["maxItems"] = *max_items;
   }
   return s;
 }

@@ -6,13 +6,17 @@
 //   SchemaWriter a JSON Schema (draft 2020-12) of the struct, with defaults and documentation.
 // Supported field types: double, int, std::uint64_t, bool, std::string, Eigen::Vector2d/3d,
 // std::vector<double>, std::vector<std::string>, nested structs and std::vector of structs.
+// The struct's rules (Check in core/serialize.hpp) are evaluated by the reader on what it read,
+// and written into the schema as the annotation "x-valvesim-rules" of their object.
 #include <Eigen/Core>
 #include <algorithm>
 #include <concepts>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/serialize.hpp"
@@ -26,13 +30,29 @@ struct LoadError {
   std::string message;  // what was expected and what was found
 };
 
+/// Hard limits of every JSON document valvesim reads (scenario, --set value, camera file,
+/// model file). The deepest shipped document nests 5 levels; 64 leaves room and keeps every
+/// recursive walk of a document far from the stack's end.
+inline constexpr int kMaxJsonDepth = 64;
+
+/// Parses `text` strictly. Syntax errors, numbers beyond a double's range (1e999), duplicate
+/// keys in an object (nlohmann would keep the last) and nesting deeper than kMaxJsonDepth are
+/// appended to `errors` (duplicates with their JSON pointer). Returns the document only when
+/// there was no error. Never throws for any input.
+std::optional<Json> ParseJsonStrict(std::string_view text, std::vector<LoadError>* errors);
+
 template <class T, class A>
-concept Serializable = requires(T t, A* a) { t.Serialize(a); };
+concept Serializable = requires(T t, A* a) {
+  t.Serialize(a);
+};
 
 /// Short, single-line rendering of a JSON value for error messages.
 std::string Describe(const Json& j);
-/// "a number >= 0", "an integer in [1, 10]", ... from a field's bounds.
+/// "a number in [0, 1e+06]", "an integer in [1, 10]", ... from a field's effective bounds.
 std::string ExpectedNumber(const FieldInfo& info, bool integer);
+/// Why `path` cannot be read as an input file ("file not found: ...", "... a folder", "... a
+/// symbolic link loop", a device or pipe), or "" when it is a regular file.
+std::string InputFileProblem(const std::filesystem::path& path);
 /// The known name closest to `name` (edit distance <= 3), or "".
 std::string ClosestName(const std::string& name, const std::vector<std::string>& known);
 
@@ -55,12 +75,20 @@ class JsonReader {
     ReadValue(*it, path_ + "/" + name, value, info);
   }
 
+  template <class F>
+  void Check(bool holds, const std::string& field, const std::string& rule, F&& got) {
+    if (holds) return;
+    const std::string what = got();
+    Error(path_ + "/" + field, RuleMessage(rule, what));
+  }
+
  private:
   void Error(const std::string& pointer, std::string message) {
     errors_->push_back({pointer, std::move(message)});
   }
   bool CheckNumber(const std::string& p, double v, const FieldInfo& info, bool integer,
                    const Json& j);
+  bool CheckCount(const Json& j, const std::string& p, const FieldInfo& info);
 
   void ReadValue(const Json& j, const std::string& p, double* v, const FieldInfo& info);
   void ReadValue(const Json& j, const std::string& p, int* v, const FieldInfo& info);
@@ -77,7 +105,7 @@ class JsonReader {
                       const FieldInfo& info);
 
   template <class T>
-    requires Serializable<T, JsonReader>
+  requires Serializable<T, JsonReader>
   void ReadValue(const Json& j, const std::string& p, T* v, const FieldInfo&) {
     if (!j.is_object()) {
       Error(p, "expected an object, got " + Describe(j));
@@ -103,12 +131,13 @@ class JsonReader {
   }
 
   template <class T>
-    requires Serializable<T, JsonReader>
+  requires Serializable<T, JsonReader>
   void ReadValue(const Json& j, const std::string& p, std::vector<T>* v, const FieldInfo& info) {
     if (!j.is_array()) {
       Error(p, "expected an array, got " + Describe(j));
       return;
     }
+    if (!CheckCount(j, p, info)) return;
     std::vector<T> out(j.size());
     for (std::size_t i = 0; i < j.size(); ++i) {
       ReadValue(j[i], p + "/" + std::to_string(i), &out[i], info);
@@ -134,6 +163,8 @@ class JsonWriter {
   void Visit(const char* name, T* value, const FieldInfo&) {
     out_[name] = ToJson(*value);
   }
+  template <class F>
+  void Check(bool, const std::string&, const std::string&, F&&) {}
 
  private:
   static Json ToJson(double v) { return v; }
@@ -146,7 +177,7 @@ class JsonWriter {
   static Json ToJson(const std::vector<double>& v) { return Json(v); }
   static Json ToJson(const std::vector<std::string>& v) { return Json(v); }
   template <class T>
-    requires Serializable<T, JsonWriter>
+  requires Serializable<T, JsonWriter>
   static Json ToJson(const T& value) {
     JsonWriter w;
     w.out_ = Json::object();
@@ -154,7 +185,7 @@ class JsonWriter {
     return w.out_;
   }
   template <class T>
-    requires Serializable<T, JsonWriter>
+  requires Serializable<T, JsonWriter>
   static Json ToJson(const std::vector<T>& v) {
     Json arr = Json::array();
     for (const T& item : v) arr.push_back(ToJson(item));
@@ -184,11 +215,16 @@ class SchemaWriter {
     if (info.doc[0] != '\0') field["description"] = info.doc;
     Json default_value = JsonWriter::ToJson(*value);
     // Leaf defaults only: an object's defaults are its properties' defaults.
-    const bool composite = default_value.is_object() ||
-                           (default_value.is_array() && !default_value.empty() &&
-                            default_value.front().is_object());
+    const bool composite =
+        default_value.is_object() ||
+        (default_value.is_array() && !default_value.empty() && default_value.front().is_object());
     if (!composite) field["default"] = std::move(default_value);
     properties_[name] = std::move(field);
+  }
+  /// A rule is documented on its object whatever the defaults make of it.
+  template <class F>
+  void Check(bool, const std::string& field, const std::string& rule, F&&) {
+    rules_.push_back({{"field", field}, {"rule", rule}});
   }
 
  private:
@@ -207,33 +243,35 @@ class SchemaWriter {
     return ArraySchema(NumberSchema(info, "number"), 2);
   }
   static Json FieldSchema(const std::vector<double>& v, const FieldInfo& info) {
-    return ArraySchema(NumberSchema(info, "number"), info.fixed_size ? static_cast<int>(v.size()) : -1);
+    return ArraySchema(NumberSchema(info, "number"),
+                       info.fixed_size ? static_cast<int>(v.size()) : -1, info.max_items);
   }
-  static Json FieldSchema(const std::vector<std::string>&, const FieldInfo&) {
-    return ArraySchema({{"type", "string"}}, -1);
+  static Json FieldSchema(const std::vector<std::string>&, const FieldInfo& info) {
+    return ArraySchema({{"type", "string"}}, -1, info.max_items);
   }
-  static Json ArraySchema(Json items, int size);
+  static Json ArraySchema(Json items, int size, std::optional<std::size_t> max_items = {});
 
   template <class T>
-    requires Serializable<T, SchemaWriter>
+  requires Serializable<T, SchemaWriter>
   static Json ObjectSchema(const T& value) {
     SchemaWriter w;
     w.properties_ = Json::object();
     const_cast<T&>(value).Serialize(&w);
-    return {{"type", "object"}, {"additionalProperties", false}, {"properties", w.properties_}};
+    Json s = {{"type", "object"}, {"additionalProperties", false}, {"properties", w.properties_}};
+    if (!w.rules_.empty()) s["x-valvesim-rules"] = std::move(w.rules_);
+    return s;
   }
   template <class T>
-    requires Serializable<T, SchemaWriter>
-  static Json FieldSchema(const T& value, const FieldInfo&) {
-    return ObjectSchema(value);
-  }
+  requires Serializable<T, SchemaWriter>
+  static Json FieldSchema(const T& value, const FieldInfo&) { return ObjectSchema(value); }
   template <class T>
-    requires Serializable<T, SchemaWriter>
-  static Json FieldSchema(const std::vector<T>&, const FieldInfo&) {
-    return ArraySchema(ObjectSchema(T{}), -1);
+  requires Serializable<T, SchemaWriter>
+  static Json FieldSchema(const std::vector<T>&, const FieldInfo& info) {
+    return ArraySchema(ObjectSchema(T{}), -1, info.max_items);
   }
 
   Json properties_;
+  Json rules_ = Json::array();
 };
 
 }  // namespace valvesim

@@ -1,6 +1,9 @@
 #include "scenarios/scenario_io.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace valvesim {
@@ -31,21 +34,25 @@ class PathResolver {
     Handle(value, info);
     path_ = saved;
   }
+  template <class F>
+  void Check(bool, const std::string&, const std::string&, F&&) {}
 
  private:
-  void Resolve(std::string* s) {
+  void Resolve(std::string* s, const std::string& pointer) {
     if (s->empty()) return;
     fs::path p(*s);
     if (p.is_relative()) p = (data_dir_ / p).lexically_normal();
-    if (!fs::is_regular_file(p)) errors_->push_back({path_, "file not found: " + p.string()});
+    if (const std::string problem = InputFileProblem(p); !problem.empty()) {
+      errors_->push_back({pointer, problem});
+    }
     *s = p.string();
   }
   void Handle(std::string* s, const FieldInfo& info) {
-    if (info.is_path) Resolve(s);
+    if (info.is_path) Resolve(s, path_);
   }
   void Handle(std::vector<std::string>* v, const FieldInfo& info) {
     if (!info.is_path) return;
-    for (auto& s : *v) Resolve(&s);
+    for (std::size_t i = 0; i < v->size(); ++i) Resolve(&(*v)[i], path_ + "/" + std::to_string(i));
   }
   template <class T>
   void Handle(T* v, const FieldInfo&) {
@@ -69,14 +76,10 @@ class PathResolver {
 };
 
 Json ParseJson(const std::string& text, const std::string& source) {
-  try {
-    return Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 3, ...".
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    throw ScenarioError(source, {{"", "invalid JSON: " + what.substr(pos == std::string::npos ? 0 : pos + 2)}});
-  }
+  std::vector<LoadError> errors;
+  std::optional<Json> j = ParseJsonStrict(text, &errors);
+  if (!j) throw ScenarioError(source, std::move(errors));
+  return std::move(*j);
 }
 
 Scenario ReadStrict(const Json& j, const std::string& source, const fs::path& base_dir,
@@ -85,13 +88,21 @@ Scenario ReadStrict(const Json& j, const std::string& source, const fs::path& ba
   Scenario s;
   JsonReader reader(base_dir, &errors);
   reader.Read(j, &s);
+  // The reader has evaluated every rule of the field lists too (core/serialize.hpp): a rejected
+  // field keeps its default, so the rules stay meaningful and the user sees every problem.
   PathResolver resolver(data_dir, &errors);
   s.Serialize(&resolver);
-  // Cross-field checks run even after field errors: a rejected field keeps its default, so
-  // the remaining constraints are still meaningful and the user sees every problem at once.
-  for (auto& issue : ValidateScenario(s)) errors.push_back({issue.path, issue.message});
   if (!errors.empty()) throw ScenarioError(source, std::move(errors));
   return s;
+}
+
+// A value meant as JSON (a number, an array, an object, a quoted string) rather than a bare word.
+bool LooksLikeJson(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return false;
+  const char c = text[first];
+  return c == '[' || c == '{' || c == '"' || c == '-' || c == '+' || c == '.' ||
+         (c >= '0' && c <= '9');
 }
 
 void ApplyOverride(Json* resolved, const std::string& assignment) {
@@ -104,9 +115,13 @@ void ApplyOverride(Json* resolved, const std::string& assignment) {
   if (pointer.front() != '/') pointer = "/" + pointer;
   const std::string text = assignment.substr(eq + 1);
   Json value;
-  try {
-    value = Json::parse(text);
-  } catch (const Json::parse_error&) {
+  std::vector<LoadError> errors;
+  if (std::optional<Json> parsed = ParseJsonStrict(text, &errors)) {
+    value = std::move(*parsed);
+  } else if (LooksLikeJson(text)) {
+    for (auto& e : errors) e.pointer = pointer;
+    throw ScenarioError(source, std::move(errors));
+  } else {
     value = text;  // a bare word is a string: --set camera/mode=model
   }
   Json::json_pointer ptr;
@@ -115,10 +130,32 @@ void ApplyOverride(Json* resolved, const std::string& assignment) {
   } catch (const Json::exception&) {
     throw ScenarioError(source, {{pointer, "not a valid JSON pointer"}});
   }
-  if (!resolved->contains(ptr)) {
-    throw ScenarioError(source, {{pointer, "no such field in the scenario"}});
+  bool exists = false;
+  try {
+    exists = resolved->contains(ptr);
+  } catch (const Json::exception&) {
+    exists = false;  // e.g. an array index with a leading zero
   }
+  if (!exists) throw ScenarioError(source, {{pointer, "no such field in the scenario"}});
   (*resolved)[ptr] = std::move(value);
+}
+
+// A demonstration "file" that is the scenario itself parses as neither.
+void RejectSelfReferences(const Scenario& s, const fs::path& file) {
+  std::vector<LoadError> errors;
+  for (std::size_t i = 0; i < s.demonstrations.files.size(); ++i) {
+    std::error_code ec;
+    if (fs::equivalent(s.demonstrations.files[i], file, ec)) {
+      errors.push_back({"/demonstrations/files/" + std::to_string(i),
+                        "expected a demonstration CSV file, got the scenario file itself"});
+    }
+  }
+  std::error_code ec;
+  if (fs::equivalent(s.panel.template_image, file, ec)) {
+    errors.push_back(
+        {"/panel/template_image", "expected a PNG image, got the scenario file itself"});
+  }
+  if (!errors.empty()) throw ScenarioError(file.string(), std::move(errors));
 }
 
 }  // namespace
@@ -128,14 +165,31 @@ ScenarioError::ScenarioError(std::string source, std::vector<LoadError> errors)
       source_(std::move(source)),
       errors_(std::move(errors)) {}
 
-std::string ReadTextFile(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in || fs::is_directory(file)) {
-    throw ScenarioError(file.string(), {{"", "cannot read the file (missing or not readable)"}});
+std::string ReadTextFile(const fs::path& file, std::size_t max_bytes) {
+  if (const std::string problem = InputFileProblem(file); !problem.empty()) {
+    throw ScenarioError(file.string(), {{"", problem}});
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (!ec && size > max_bytes) {
+    throw ScenarioError(file.string(),
+                        {{"", "expected a file of at most " + std::to_string(max_bytes >> 20) +
+                                  " MiB, got " + std::to_string(size >> 20) + " MiB"}});
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    throw ScenarioError(file.string(),
+                        {{"", "cannot read the file: " + std::string(std::strerror(errno))}});
+  }
+  std::string text;
+  text.resize(static_cast<std::size_t>(ec ? 0 : size));
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad() || static_cast<std::size_t>(in.gcount()) != text.size()) {
+    throw ScenarioError(file.string(), {{"",
+                                         "cannot read the file (it changed or failed while "
+                                         "being read)"}});
+  }
+  return text;
 }
 
 Scenario LoadScenarioJson(const Json& j, const std::string& source, const fs::path& base_dir,
@@ -150,11 +204,17 @@ Scenario LoadScenarioJson(const Json& j, const std::string& source, const fs::pa
   return s;
 }
 
+Scenario LoadScenarioText(const std::string& text, const std::string& source,
+                          const fs::path& base_dir, const LoadOptions& options) {
+  return LoadScenarioJson(ParseJson(text, source), source, base_dir, options);
+}
+
 Scenario LoadScenarioFile(const fs::path& file, const LoadOptions& options) {
   const std::string text = ReadTextFile(file);
-  const Json j = ParseJson(text, file.string());
   // Relative paths in the file are relative to its folder, wherever the process runs.
-  return LoadScenarioJson(j, file.string(), fs::absolute(file).parent_path(), options);
+  Scenario s = LoadScenarioText(text, file.string(), fs::absolute(file).parent_path(), options);
+  RejectSelfReferences(s, file);
+  return s;
 }
 
 Json ScenarioToJson(const Scenario& s) { return JsonWriter::Write(s); }

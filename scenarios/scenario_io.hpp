@@ -28,18 +28,24 @@ class ScenarioError : public std::runtime_error {
 };
 
 struct LoadOptions {
-  std::filesystem::path data_dir;            // where default asset paths resolve
-  std::vector<std::string> overrides;        // "json/pointer=value", applied in order
+  std::filesystem::path data_dir;      // where default asset paths resolve
+  std::vector<std::string> overrides;  // "json/pointer=value", applied in order
   bool override_seed = false;
   std::uint64_t seed = 0;
 };
 
-/// Loads `file` strictly, applies the overrides, validates. Throws ScenarioError.
+/// Loads `file` strictly, applies the overrides, validates (every field's bounds and every rule
+/// of the field lists; referenced files exist and are not the scenario itself). Throws
+/// ScenarioError with every problem found.
 Scenario LoadScenarioFile(const std::filesystem::path& file, const LoadOptions& options);
 
 /// Loads a scenario from JSON already in memory; `source` names it in errors and `base_dir`
 /// resolves its relative paths. Throws ScenarioError.
 Scenario LoadScenarioJson(const Json& j, const std::string& source,
+                          const std::filesystem::path& base_dir, const LoadOptions& options);
+
+/// Parses JSON text and loads it as LoadScenarioJson does. Throws ScenarioError.
+Scenario LoadScenarioText(const std::string& text, const std::string& source,
                           const std::filesystem::path& base_dir, const LoadOptions& options);
 
 /// Every field, defaults filled in, in declaration order.
@@ -48,7 +54,13 @@ Json ScenarioToJson(const Scenario& s);
 /// JSON Schema (draft 2020-12) of the scenario format.
 Json ScenarioJsonSchema();
 
-/// Reads a whole file; throws ScenarioError naming it when it cannot be read.
-std::string ReadTextFile(const std::filesystem::path& file);
+/// The largest input file read whole (scenarios, demonstrations, models, camera files):
+/// a demonstration of ~900,000 rows; keeps every reader's memory bounded.
+inline constexpr std::size_t kMaxInputFileBytes = std::size_t{64} << 20;
+
+/// Reads a whole regular file of at most `max_bytes`; throws ScenarioError naming it when it is
+/// missing, a folder, a device or pipe, a symbolic link loop, too large or unreadable.
+std::string ReadTextFile(const std::filesystem::path& file,
+                         std::size_t max_bytes = kMaxInputFileBytes);
 
 }  // namespace valvesim

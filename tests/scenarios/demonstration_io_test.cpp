@@ -133,7 +133,7 @@ TEST(DemonstrationIo, ScenarioFilesResolveAgainstTheScenarioFolder) {
   } catch (const ScenarioError& e) {
     EXPECT_THAT(e.what(), HasSubstr(none.string() +
                                     ": /demonstrations/pilot_count: "
-                                    "`demonstrations.pilot_count >= 1` when demonstrations.files "
+                                    "expected pilot_count >= 1 when demonstrations.files "
                                     "is empty, got 0"));
   }
 }

@@ -66,7 +66,7 @@ TEST_F(ScenarioIoTest, WrongTypeSaysWhatWasExpectedAndFound) {
   EXPECT_THAT(ErrorOf(R"({"sim": {"duration_s": "long"}})"),
               HasSubstr("/sim/duration_s: expected a number in (0, 36000], got the string \"long\""));
   EXPECT_THAT(ErrorOf(R"({"task": {"valve_index": 1.5}})"),
-              HasSubstr("/task/valve_index: expected an integer >= 0, got 1.5"));
+              HasSubstr("/task/valve_index: expected an integer in [0, 1e+06], got 1.5"));
   EXPECT_THAT(ErrorOf(R"({"arm": {"roll": {"continuous": 1}}})"),
               HasSubstr("/arm/roll/continuous: expected true or false, got 1"));
   EXPECT_THAT(ErrorOf(R"({"perturbations": {"type": "force"}})"),
@@ -75,9 +75,9 @@ TEST_F(ScenarioIoTest, WrongTypeSaysWhatWasExpectedAndFound) {
 
 TEST_F(ScenarioIoTest, OutOfRangeValuesAreRejected) {
   EXPECT_THAT(ErrorOf(R"({"perturbations": [{"start_s": 1, "duration_s": -2, "force_N": [1, 0, 0]}]})"),
-              HasSubstr("/perturbations/0/duration_s: expected a number > 0, got -2"));
+              HasSubstr("/perturbations/0/duration_s: expected a number in (0, 1e+06], got -2"));
   EXPECT_THAT(ErrorOf(R"({"vehicle": {"inertia_kgm2": [8, 0, 8]}})"),
-              HasSubstr("/vehicle/inertia_kgm2/1: expected a number > 0, got 0"));
+              HasSubstr("/vehicle/inertia_kgm2/1: expected a number in (0, 1e+06], got 0"));
   EXPECT_THAT(ErrorOf(R"({"vehicle": {"linear_damping": [1, 2, 3]}})"),
               HasSubstr("/vehicle/linear_damping: expected an array of 6 numbers, got an array of 3"));
   EXPECT_THAT(ErrorOf(R"({"current": {"model": "tidal"}})"),
@@ -87,7 +87,7 @@ TEST_F(ScenarioIoTest, OutOfRangeValuesAreRejected) {
 
 TEST_F(ScenarioIoTest, NanThroughAnOverrideIsRejected) {
   options_.overrides = {"vehicle/mass_kg=NaN"};
-  EXPECT_THAT(ErrorOf("{}"), HasSubstr("/vehicle/mass_kg: expected a number > 0, got the string \"NaN\""));
+  EXPECT_THAT(ErrorOf("{}"), HasSubstr("/vehicle/mass_kg: expected a number in (0, 1e+06], got the string \"NaN\""));
 }
 
 TEST_F(ScenarioIoTest, MissingReferencedFileIsNamed) {
@@ -109,18 +109,21 @@ TEST_F(ScenarioIoTest, EveryMistakeIsReportedNotOnlyTheFirst) {
     ASSERT_EQ(e.errors().size(), 4u) << e.what();
     EXPECT_THAT(e.what(), HasSubstr("/vehicle/mass_kg"));
     EXPECT_THAT(e.what(), HasSubstr("/sim/foo: unknown key"));
-    EXPECT_THAT(e.what(), HasSubstr("/camera/rate_hz: must divide the physics rate"));
-    EXPECT_THAT(e.what(), HasSubstr("/task/valve_index: must be < 4"));
+    EXPECT_THAT(e.what(), HasSubstr("/camera/rate_hz: expected a rate that divides the physics rate"));
+    EXPECT_THAT(e.what(), HasSubstr("/task/valve_index: expected valve_index < the number of "
+                                    "panel.valves, got 9 of 4"));
   }
 }
 
 TEST_F(ScenarioIoTest, CrossFieldChecksNameTheirPath) {
   EXPECT_THAT(ErrorOf(R"({"arm": {"elbow": {"initial_rad": 2.0}}})"),
-              HasSubstr("/arm/elbow/initial_rad: must be within [-1.22, 0.645], got 2"));
+              HasSubstr("/arm/elbow/initial_rad: expected min_rad <= initial_rad <= max_rad "
+                        "(unless continuous), got 2 outside [-1.22, 0.645]"));
   EXPECT_THAT(ErrorOf(R"({"perturbations": [{"type": "impulse", "impulse_Ns": [1,0,0], "force_N": [1,0,0]}]})"),
-              HasSubstr("/perturbations/0/force_N: applies to type \"force\" only"));
+              HasSubstr("/perturbations/0/force_N: expected no force_N on a push of type \"impulse\""));
   EXPECT_THAT(ErrorOf(R"({"vehicle": {"added_mass_kg": [49, 60, 49]}})"),
-              HasSubstr("/vehicle/added_mass_kg: must be equal on the three axes"));
+              HasSubstr("/vehicle/added_mass_kg: expected equal values on the three axes "
+                        "(isotropic added mass), got [49, 60, 49]"));
 }
 
 TEST_F(ScenarioIoTest, OverridesSetAnyResolvedFieldAndRejectUnknownOnes) {

@@ -179,7 +179,10 @@ TEST(DetectionModel, ScenarioCheckRejectsARangeTheModelCanNeverSee) {
     return i.path == "/sensors/detection_model/max_range_m";
   });
   ASSERT_NE(it, issues.end());
-  EXPECT_NE(it->message.find("must be > camera.near_m (0.05 m)"), std::string::npos) << it->message;
+  EXPECT_NE(it->message.find("expected max_range_m > camera.near_m"), std::string::npos)
+      << it->message;
+  EXPECT_NE(it->message.find("got max_range_m = 0.01 <= near_m = 0.05"), std::string::npos)
+      << it->message;
   s.camera.mode = "render";  // only the model uses it
   issues = ValidateScenario(s);
   EXPECT_EQ(std::count_if(issues.begin(), issues.end(),

@@ -23,7 +23,10 @@ TEST(PhysicsValidation, ValveInertiaMustKeepTheViscousFrictionStable) {
   Scenario s;
   s.panel.valves[2].inertia_kgm2 = 1e-4;  // viscous 0.5 * dt 0.001 / 1e-4 = 5
   const ScenarioIssue i = IssueAt(s, "/panel/valves/2/inertia_kgm2");
-  EXPECT_NE(i.message.find("must be >= 2 * viscous_Nm_s_rad * sim.physics_dt_s = 0.001"), std::string::npos)
+  EXPECT_NE(i.message.find("expected inertia_kgm2 >= 2 * viscous_Nm_s_rad * sim.physics_dt_s"),
+            std::string::npos)
+      << i.message;
+  EXPECT_NE(i.message.find("got inertia_kgm2 = 0.0001 < the bound = 0.001"), std::string::npos)
       << i.message;
 }
 
@@ -31,8 +34,11 @@ TEST(PhysicsValidation, JawsMustBeAbleToCloseOnTheCrossBar) {
   Scenario s;
   s.panel.crossbar_diameter_m = 0.08;  // wider than the open jaws
   const ScenarioIssue i = IssueAt(s, "/panel/crossbar_diameter_m");
-  EXPECT_NE(i.message.find("must lie between arm.gripper.closed_width_m (0.01) and open_width_m (0.06)"),
+  EXPECT_NE(i.message.find("expected arm.gripper.closed_width_m < crossbar_diameter_m < "
+                           "arm.gripper.open_width_m"),
             std::string::npos)
+      << i.message;
+  EXPECT_NE(i.message.find("got 0.08 with jaws from 0.01 to 0.06"), std::string::npos)
       << i.message;
 }
 
@@ -50,7 +56,8 @@ TEST(PhysicsValidation, InitialValveAngleMustLieWithinItsEndStops) {
   s.panel.valves[0].max_angle_deg = 10.0;
   s.panel.valves[0].initial_angle_deg = 30.0;
   const ScenarioIssue i = IssueAt(s, "/panel/valves/0/initial_angle_deg");
-  EXPECT_NE(i.message.find("within the end stops [-10, 10] deg, got 30"), std::string::npos) << i.message;
+  EXPECT_NE(i.message.find("got 30 outside the end stops [-10, 10] deg"), std::string::npos)
+      << i.message;
 }
 
 TEST(PhysicsValidation, AddedMassMustBeIsotropic) {
