@@ -3,14 +3,18 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 
 #include "app/atomic_file.hpp"
 #include "app/episodes.hpp"
+#include "app/input_checks.hpp"
+#include "app/interrupt.hpp"
 #include "app/rendered_perception.hpp"
 #include "app/run_outputs.hpp"
+#include "app/staged_folder.hpp"
 #include "scenarios/demonstration_io.hpp"
 #include "scenarios/dmp_io.hpp"
 #include "scenarios/scenario_io.hpp"
@@ -65,6 +69,23 @@ void PrintSummary(const RunSummary& s, const TimingReport& t, const fs::path& di
 
 }  // namespace
 
+std::uint64_t ParseSeed(const std::string& text, const std::string& option) {
+  const bool digits = !text.empty() && text.size() <= 20 &&
+                      text.find_first_not_of("0123456789") == std::string::npos;
+  std::uint64_t value = 0;
+  bool fits = digits;
+  for (std::size_t i = 0; fits && i < text.size(); ++i) {
+    const std::uint64_t d = static_cast<std::uint64_t>(text[i] - '0');
+    fits = value <= (UINT64_MAX - d) / 10;
+    value = value * 10 + d;
+  }
+  if (!fits) {
+    throw UsageError(option + ": expected an integer in [0, 18446744073709551615], got \"" +
+                     text.substr(0, 40) + "\"");
+  }
+  return value;
+}
+
 fs::path DataDir() {
   if (const char* env = std::getenv("VALVESIM_DATA_DIR"); env && *env) return fs::path(env);
   return fs::path(VALVESIM_SOURCE_DIR);
@@ -106,22 +127,21 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
       options.scenario.empty() ? DataDir() / "scenarios" / "nominal.json" : options.scenario;
   const Scenario scenario =
       LoadScenarioFile(file, MakeLoadOptions(options.overrides, options.seed));
-
-  std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (ec || !fs::is_directory(options.out_dir)) {
-    throw UsageError("cannot create the output folder " + options.out_dir.string() + ": " +
-                     ec.message());
-  }
+  // Everything the run would fail on later is checked before any work (as validate does).
+  CheckScenarioInputs(scenario, file.string(), {.camera = RendersCamera(scenario)});
+  if (RendersCamera(scenario)) CheckRenderingAvailable(scenario);
+  // The outputs go to a staging folder, published as a whole at the end.
+  StagedFolder folder(options.out_dir, IsRunOutputName);
+  const fs::path& dir = folder.path();
 
   ModelSource source;
   std::ostream& log = std::cerr;
   const DmpModel model = ObtainModel(scenario, log, &source);
   const double t_learned = clock.Seconds();
 
-  RunRecorder recorder(options.out_dir, scenario.output.trajectory_csv);
-  const auto perception = MakePerception(scenario, options.out_dir / "frames",
-                                         scenario.output.save_frames_every, &clock);
+  RunRecorder recorder(dir, scenario.output.trajectory_csv);
+  const auto perception =
+      MakePerception(scenario, dir / "frames", scenario.output.save_frames_every, &clock);
   Simulation sim(scenario, {.mode = EpisodeSpec::Mode::kReproduce, .model = &model},
                  {.observer = &recorder, .clock = &clock, .perception = perception.get()});
   const double t_loop = clock.Seconds();
@@ -129,6 +149,7 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   const std::int64_t report_every =
       std::max<std::int64_t>(1, std::llround(1.0 / scenario.sim.physics_dt_s));
   while (sim.Step()) {
+    ThrowIfInterrupted();
     if (show_progress && sim.step_index() % report_every == 0) {
       std::fprintf(stderr, "\r  t = %6.1f / %.1f s", sim.time_s(), scenario.sim.duration_s);
     }
@@ -152,43 +173,50 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   timing_json["vision_stages"] =
       VisionTimingJson(dynamic_cast<const RenderedPerception*>(perception.get()));
 
-  // Publish: streams first, then the small files; each one atomically.
+  // Every file into the staging folder, then the folder into place in one rename.
   recorder.Commit();
-  WriteModelOutputs(options.out_dir, model, source);
-  WriteFileAtomic(options.out_dir / "scenario.resolved.json",
-                  ScenarioToJson(scenario).dump(2) + "\n");
-  WriteFileAtomic(options.out_dir / "metrics.json", metrics.dump(2) + "\n");
-  WriteFileAtomic(options.out_dir / "timing.json", timing_json.dump(2) + "\n");
+  WriteModelOutputs(dir, model, source);
+  WriteFileAtomic(dir / "scenario.resolved.json", ScenarioToJson(scenario).dump(2) + "\n");
+  WriteFileAtomic(dir / "metrics.json", metrics.dump(2) + "\n");
+  WriteFileAtomic(dir / "timing.json", timing_json.dump(2) + "\n");
+  ThrowIfInterrupted();
+  folder.Publish();
   PrintSummary(summary, timing, options.out_dir, out);
   return summary.success ? kExitSuccess : kExitTaskFailed;
 }
 
 int DemosCommand(const DemosOptions& options, std::ostream& out) {
+  if (options.count < 1 || options.count > kMaxDemosCount) {
+    throw UsageError("-n: expected a count in [1, " + std::to_string(kMaxDemosCount) +
+                     "] (each is a whole simulated episode), got " + std::to_string(options.count));
+  }
   const Scenario scenario =
       LoadScenarioFile(options.scenario, MakeLoadOptions(options.overrides, options.seed));
-  if (options.count < 1)
-    throw UsageError("-n must be at least 1, got " + std::to_string(options.count));
-  std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (ec || !fs::is_directory(options.out_dir)) {
-    throw UsageError("cannot create the output folder " + options.out_dir.string());
+  if (RendersCamera(scenario)) {
+    CheckScenarioInputs(scenario, options.scenario.string(),
+                        {.demonstrations = false, .camera = true});
+    CheckRenderingAvailable(scenario);
   }
-  const std::vector<DemoRecord> records = RecordDemonstrations(
-      scenario, options.count, out, options.traces ? options.out_dir : fs::path());
+  StagedFolder folder(options.out_dir, IsDemosOutputName);
+  const fs::path& dir = folder.path();
+  const std::vector<DemoRecord> records =
+      RecordDemonstrations(scenario, options.count, out, options.traces ? dir : fs::path());
   Json report = Json::array();
   bool all_ok = true;
   for (std::size_t k = 0; k < records.size(); ++k) {
     char name[32];
     std::snprintf(name, sizeof(name), "demo_%02zu.csv", k);
     const DemoRecord& r = records[k];
-    if (r.summary.success) WriteDemonstrationCsv(options.out_dir / name, r.demonstration);
+    if (r.summary.success) WriteDemonstrationCsv(dir / name, r.demonstration);
     all_ok = all_ok && r.summary.success;
     Json entry = SummaryToJson(r.summary);
     entry["file"] = r.summary.success ? Json(name) : Json(nullptr);
     entry["samples"] = r.demonstration.size();
     report.push_back(entry);
   }
-  WriteFileAtomic(options.out_dir / "demos.json", report.dump(2) + "\n");
+  WriteFileAtomic(dir / "demos.json", report.dump(2) + "\n");
+  ThrowIfInterrupted();
+  folder.Publish();
   out << "valvesim: " << records.size() << " demonstrations in " << options.out_dir.string()
       << "\n";
   return all_ok ? kExitSuccess : kExitTaskFailed;
@@ -199,7 +227,8 @@ int ValidateCommand(const std::vector<fs::path>& files, const std::vector<std::s
   int rc = kExitSuccess;
   for (const auto& file : files) {
     try {
-      LoadScenarioFile(file, MakeLoadOptions(overrides, std::nullopt));
+      const Scenario s = LoadScenarioFile(file, MakeLoadOptions(overrides, std::nullopt));
+      CheckScenarioInputs(s, file.string(), {.camera = RendersCamera(s)});
       out << file.string() << ": ok\n";
     } catch (const ScenarioError& e) {
       out << e.what() << "\n";
@@ -214,7 +243,7 @@ int SchemaCommand(const fs::path& out_file, std::ostream& out) {
   if (out_file.empty()) {
     out << text;
   } else {
-    WriteFileAtomic(out_file, text);
+    WriteFileAtomic(out_file, text);  // OutputError (exit 2) for a folder, missing folder, ...
   }
   return kExitSuccess;
 }

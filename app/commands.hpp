@@ -12,7 +12,17 @@
 
 namespace valvesim {
 
+/// Exit codes: 2 is everything caused by the input, the file system or the machine (a message
+/// says what and where); 3 only a genuine bug; 128 + N a stop by signal N (130 SIGINT, 143
+/// SIGTERM), with nothing published.
 enum ExitCode : int { kExitSuccess = 0, kExitTaskFailed = 1, kExitBadInput = 2, kExitInternal = 3 };
+
+/// `demos -n`: at most this many recordings (each is a whole simulated episode).
+inline constexpr int kMaxDemosCount = 100;
+
+/// Parses a --seed: a decimal integer in [0, 2^64 - 1], nothing else (no sign, no wrap-around).
+/// Throws UsageError naming the option.
+std::uint64_t ParseSeed(const std::string& text, const std::string& option = "--seed");
 
 /// A user error in the command line itself (exit 2).
 class UsageError : public std::runtime_error {
@@ -24,11 +34,11 @@ class UsageError : public std::runtime_error {
 std::filesystem::path DataDir();
 
 struct RunOptions {
-  std::filesystem::path scenario;      // empty: the shipped nominal scenario
+  std::filesystem::path scenario;  // empty: the shipped nominal scenario
   std::filesystem::path out_dir = "out/run";
   std::vector<std::string> overrides;  // --set path=value
   std::optional<std::uint64_t> seed;
-  bool progress = true;                // on stderr, only when it is a terminal
+  bool progress = true;  // on stderr, only when it is a terminal
 };
 
 /// Learns (from the scenario's demonstration files, or from demonstrations the pilot records
@@ -36,16 +46,16 @@ struct RunOptions {
 int RunCommand(const RunOptions& options, std::ostream& out);
 
 struct DemosOptions {
-  std::filesystem::path scenario;      // required
+  std::filesystem::path scenario;  // required
   std::filesystem::path out_dir = "out/demos";
   int count = 5;
-  bool traces = false;                 // also each episode's trajectory.csv and events.jsonl
+  bool traces = false;  // also each episode's trajectory.csv and events.jsonl
   std::vector<std::string> overrides;
   std::optional<std::uint64_t> seed;
 };
 
 /// Records `count` pilot demonstrations: out_dir/demo_NN.csv and out_dir/demos.json (and with
-/// traces, out_dir/demo_NN/ with the episode's trajectory and events).
+/// traces, out_dir/demo_NN/ with the episode's trajectory and events), published as a whole.
 int DemosCommand(const DemosOptions& options, std::ostream& out);
 int ValidateCommand(const std::vector<std::filesystem::path>& files,
                     const std::vector<std::string>& overrides, std::ostream& out);

@@ -4,10 +4,12 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "app/interrupt.hpp"
 #include "app/rendered_perception.hpp"
 #include "app/run_outputs.hpp"
 #include "core/rng.hpp"
 #include "scenarios/demonstration_io.hpp"
+#include "scenarios/scenario_io.hpp"
 #include "sim/simulation.hpp"
 
 namespace valvesim {
@@ -43,7 +45,8 @@ std::vector<DemoRecord> RecordDemonstrations(const Scenario& scenario, int count
     }
     Simulation sim(demo, {.mode = EpisodeSpec::Mode::kDemonstrate, .demo_index = k},
                    {.observer = trace.get(), .perception = perception.get()});
-    const RunSummary& summary = sim.Run();
+    while (sim.Step()) ThrowIfInterrupted();
+    const RunSummary& summary = sim.summary();
     if (trace) trace->Commit();
     DemoRecord record{sim.intervention()->recording(), summary};
     log << "  demonstration " << k << ": " << summary.outcome << " after " << summary.sim_time_s
@@ -69,7 +72,12 @@ DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* s
   }
   source->demonstrations = static_cast<int>(demos.size());
   if (demos.empty()) {
-    throw std::runtime_error("no demonstration to learn from: the pilot failed every one");
+    throw ScenarioError("the scenario", {{"/demonstrations/pilot_count",
+                                          "expected a scenario the pilot can demonstrate in, got "
+                                          "one where all " +
+                                              std::to_string(source->recorded.size()) +
+                                              " of its demonstrations failed (see the lines "
+                                              "above); or give demonstrations.files"}});
   }
   return LearnDmp(demos, scenario.dmp);
 }

@@ -51,7 +51,7 @@ struct ModelSource {
 
 /// The DMP to reproduce: learned from scenario.demonstrations.files, or from pilot_count
 /// demonstrations recorded now. Throws ScenarioError for unreadable demonstration files and
-/// std::runtime_error when no recorded demonstration succeeded.
+/// when no recorded demonstration succeeded; Interrupted on SIGINT/SIGTERM.
 DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* source);
 
 }  // namespace valvesim

@@ -7,9 +7,11 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "core/dmp.hpp"
 #include "scenarios/demonstration_io.hpp"
 #include "scenarios/dmp_io.hpp"
+#include "scenarios/output_files.hpp"
 #include "scenarios/scenario_io.hpp"
 
 namespace valvesim {
@@ -93,11 +95,7 @@ CLI::App* AddLearnSubcommand(CLI::App* app, LearnOptions* o) {
 
 int LearnCommand(const LearnOptions& o, std::ostream& out) {
   const Scenario s = LoadSettings(o);
-  const fs::path folder = o.out_file.parent_path();
-  if (!folder.empty() && !fs::is_directory(folder)) {
-    throw UsageError("learn: cannot write " + o.out_file.string() + ": the folder " +
-                     folder.string() + " does not exist");
-  }
+  CheckOutputFile(o.out_file, "the model file");  // before any work (OutputError, exit 2)
   const std::vector<Demonstration> demos = ReadDemos(o, s);
   DmpModel model;
   try {
@@ -105,6 +103,7 @@ int LearnCommand(const LearnOptions& o, std::ostream& out) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("learn: ") + e.what());
   }
+  ThrowIfInterrupted();
   SaveDmpModel(o.out_file, model,
                "learned by valvesim " VALVESIM_VERSION " from " + std::to_string(demos.size()) +
                    " demonstrations");

@@ -1,11 +1,16 @@
 // valvesim: the command-line interface. Parses arguments (CLI11), dispatches to app/commands,
-// and maps errors to exit codes: 0 success, 1 task failed, 2 bad input, 3 internal error.
+// and maps errors to exit codes: 0 success, 1 task failed, 2 bad input (the input, the file
+// system or the machine: a message says what, where and what to do), 3 internal error (a
+// genuine bug), 128 + N stopped by signal N with nothing published (app/interrupt.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/input_checks.hpp"
+#include "app/interrupt.hpp"
 #include "app/learn_command.hpp"
 #include "app/vision_commands.hpp"
+#include "scenarios/output_files.hpp"
 #include "scenarios/scenario_io.hpp"
 
 int main(int argc, char** argv) {
@@ -14,12 +19,13 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("valvesim ") + VALVESIM_VERSION);
   app.require_subcommand(1);
 
+  InstallInterruptHandlers();
   RunOptions run;
-  std::string seed_text;
+  std::string run_seed, demos_seed;
   auto* run_cmd = app.add_subcommand("run", "Run a scenario and write its outputs");
   run_cmd->add_option("scenario", run.scenario, "Scenario file (default: scenarios/nominal.json)");
   run_cmd->add_option("-o,--out", run.out_dir, "Output folder")->capture_default_str();
-  run_cmd->add_option("--seed", run.seed, "Override the scenario's seed");
+  run_cmd->add_option("--seed", run_seed, "Override the scenario's seed (0 .. 2^64 - 1)");
   run_cmd->add_option("--set", run.overrides,
                       "Override a field: json/pointer=value (repeatable), e.g. "
                       "--set vehicle/mass_kg=100 --set camera/mode=model");
@@ -30,13 +36,14 @@ int main(int argc, char** argv) {
   demos_cmd->add_option("scenario", demos.scenario, "Scenario file")->required();
   demos_cmd->add_option("-o,--out", demos.out_dir, "Output folder")->capture_default_str();
   demos_cmd->add_option("-n,--count", demos.count, "How many")->capture_default_str();
-  demos_cmd->add_option("--seed", demos.seed, "Override the scenario's seed");
+  demos_cmd->add_option("--seed", demos_seed, "Override the scenario's seed (0 .. 2^64 - 1)");
   demos_cmd->add_flag("--traces", demos.traces, "Also write each episode's trajectory and events");
   demos_cmd->add_option("--set", demos.overrides, "Override a field as in run");
 
   std::vector<std::filesystem::path> validate_files;
   std::vector<std::string> validate_overrides;
-  auto* validate_cmd = app.add_subcommand("validate", "Check scenario files; print ok or every error");
+  auto* validate_cmd =
+      app.add_subcommand("validate", "Check scenario files; print ok or every error");
   validate_cmd->add_option("scenarios", validate_files, "Scenario files")->required();
   validate_cmd->add_option("--set", validate_overrides, "Override a field as in run");
 
@@ -47,7 +54,8 @@ int main(int argc, char** argv) {
   TemplateOptions template_opts;
   auto* template_cmd = app.add_subcommand("template", "Generate the panel face texture (PNG)");
   template_cmd->add_option("-o,--out", template_opts.out_file, "Output PNG")->capture_default_str();
-  template_cmd->add_option("--scenario", template_opts.scenario, "Panel geometry from this scenario");
+  template_cmd->add_option("--scenario", template_opts.scenario,
+                           "Panel geometry from this scenario");
   template_cmd->add_option("--width", template_opts.width_px, "Width, px")->capture_default_str();
 
   RenderOptions render_opts;
@@ -60,8 +68,9 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--annotate", render_opts.annotate, "Draw the detection on the frame");
 
   DetectOptions detect_opts;
-  auto* detect_cmd = app.add_subcommand("detect", "Detect the panel and valve angles in an image; "
-                                                  "print JSON");
+  auto* detect_cmd = app.add_subcommand("detect",
+                                        "Detect the panel and valve angles in an image; "
+                                        "print JSON");
   detect_cmd->add_option("image", detect_opts.image, "Image file (PNG, JPEG, ...)")->required();
   detect_cmd->add_option("--template", detect_opts.template_file, "Panel template PNG");
   detect_cmd->add_option("--camera", detect_opts.camera_file, "Camera JSON (CameraParams fields)");
@@ -78,6 +87,8 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (run_cmd->count("--seed") > 0) run.seed = ParseSeed(run_seed);
+    if (demos_cmd->count("--seed") > 0) demos.seed = ParseSeed(demos_seed);
     if (*run_cmd) return RunCommand(run, std::cout);
     if (*demos_cmd) return DemosCommand(demos, std::cout);
     if (*validate_cmd) return ValidateCommand(validate_files, validate_overrides, std::cout);
@@ -92,6 +103,17 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "valvesim: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const OutputError& e) {
+    std::cerr << "valvesim: output error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const EnvironmentError& e) {
+    std::cerr << "valvesim: environment: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const Interrupted& e) {
+    std::cerr << "valvesim: " << e.what()
+              << "; nothing was published (an earlier result is "
+                 "untouched)\n";
+    return 128 + e.signal_number();
   } catch (const std::exception& e) {
     std::cerr << "valvesim: internal error: " << e.what() << "\n";
     return kExitInternal;

@@ -10,8 +10,11 @@
 #include "app/atomic_file.hpp"
 #include "app/commands.hpp"
 #include "app/episodes.hpp"
+#include "app/input_checks.hpp"
+#include "app/interrupt.hpp"
 #include "app/rendered_perception.hpp"
 #include "scenarios/json_archive.hpp"
+#include "scenarios/output_files.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/simulation.hpp"
 #include "vision/camera_pipeline.hpp"
@@ -24,36 +27,42 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Checked before the work: the folders on the way are created, the file must be writable.
+void PrepareOutput(const fs::path& file, const std::string& what) {
+  std::error_code ec;
+  if (file.has_parent_path() && !fs::exists(file.parent_path(), ec)) {
+    fs::create_directories(file.parent_path(), ec);
+    if (ec) {
+      throw OutputError("cannot write " + what + " " + file.string() + ": cannot create its folder: " +
+                        ec.message());
+    }
+  }
+  CheckOutputFile(file, what);
+}
+
 // Atomically, as every output (a temporary renamed into place).
 void WritePng(const fs::path& file, const cv::Mat& image) {
-  std::error_code ec;
-  if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
   std::vector<unsigned char> png;
   if (!cv::imencode(".png", image, png)) throw UsageError("cannot encode " + file.string());
   WriteFileAtomic(file, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
-cv::Mat ReadImage(const fs::path& file, const char* what) {
-  cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
-  if (img.empty()) {
-    throw UsageError(std::string("cannot read the ") + what + " " + file.string() +
-                     " (missing, or not an image OpenCV can decode)");
+cv::Mat ReadImage(const fs::path& file, const char* what, int max_side_px = 1 << 20) {
+  try {
+    return ReadImageFile(file, max_side_px);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("cannot use the ") + what + " " + file.string() + ": " + e.what());
   }
-  return img;
 }
 
 CameraParams ReadCamera(const fs::path& file) {
   const std::string text = ReadTextFile(file);
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw ScenarioError(file.string(), {{"", std::string("invalid JSON: ") + e.what()}});
-  }
   std::vector<LoadError> errors;
+  const std::optional<Json> j = ParseJsonStrict(text, &errors);
+  if (!j) throw ScenarioError(file.string(), std::move(errors));
   CameraParams camera;
   JsonReader reader(file.parent_path(), &errors);
-  reader.Read(j, &camera);
+  reader.Read(*j, &camera);
   if (!errors.empty()) throw ScenarioError(file.string(), std::move(errors));
   return camera;
 }
@@ -116,11 +125,18 @@ int DetectCommand(const DetectOptions& options, std::ostream& out) {
   const fs::path tpl_file = options.template_file.empty()
                                 ? DataDir() / "assets" / "panel_template.png"
                                 : options.template_file;
-  const cv::Mat tpl = ReadImage(tpl_file, "panel template");
+  const cv::Mat tpl = ReadImage(tpl_file, "panel template", kMaxTemplateSide_px);
   bool scaled = false;
   const CameraParams camera = CameraForImage(options, image, &scaled);
   const PanelParams panel;
-  VisionPipeline vision(camera, panel, VisionParams{}, tpl);
+  if (!options.annotated_out.empty()) PrepareOutput(options.annotated_out, "the annotated image");
+  std::optional<VisionPipeline> built;
+  try {
+    built.emplace(camera, panel, VisionParams{}, tpl);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("cannot use the panel template " + tpl_file.string() + ": " + e.what());
+  }
+  VisionPipeline& vision = *built;
   const std::optional<PanelDetection> d = vision.Analyze(image, std::nullopt);
   Json j = Json::object();
   j["image"] = options.image.string();
@@ -137,12 +153,19 @@ int DetectCommand(const DetectOptions& options, std::ostream& out) {
 }
 
 int TemplateCommand(const TemplateOptions& options, std::ostream& out) {
+  if (options.width_px < kMinTemplateWidth_px || options.width_px > kMaxTemplateSide_px) {
+    throw UsageError("--width: expected a width in [" + std::to_string(kMinTemplateWidth_px) +
+                     ", " + std::to_string(kMaxTemplateSide_px) +
+                     "] px (the template is the renderer's texture), got " +
+                     std::to_string(options.width_px));
+  }
   PanelParams panel;
   if (!options.scenario.empty()) {
     LoadOptions load;
     load.data_dir = DataDir();
     panel = LoadScenarioFile(options.scenario, load).panel;
   }
+  PrepareOutput(options.out_file, "the template");
   const cv::Mat image = GeneratePanelTemplate(panel, options.width_px);
   WritePng(options.out_file, image);
   out << "wrote " << options.out_file.string() << " (" << image.cols << "x" << image.rows
@@ -155,11 +178,14 @@ int RenderCommand(const RenderOptions& options, std::ostream& out) {
   load.data_dir = DataDir();
   load.overrides = options.overrides;
   const Scenario scenario = LoadScenarioFile(options.scenario, load);
-  if (options.at_s < 0.0 || options.at_s > scenario.sim.duration_s) {
-    throw UsageError(
-        "--at must be in [0, sim.duration_s = " + std::to_string(scenario.sim.duration_s) +
-        "] s, got " + std::to_string(options.at_s));
+  if (!(options.at_s >= 0.0 && options.at_s <= scenario.sim.duration_s)) {  // NaN too
+    throw UsageError("--at: expected a time in [0, sim.duration_s = " +
+                     FormatNumber(scenario.sim.duration_s) + "] s, got " +
+                     FormatNumber(options.at_s));
   }
+  CheckScenarioInputs(scenario, options.scenario.string(), {.camera = true});
+  CheckRenderingAvailable(scenario);
+  PrepareOutput(options.out_file, "the frame");
   // The episode `valvesim run` plays (the same model, perception and seed) up to --at; the
   // frame is the last one its camera took, with what vision made of it then.
   ModelSource source;
@@ -170,6 +196,7 @@ int RenderCommand(const RenderOptions& options, std::ostream& out) {
   Simulation sim(scenario, {.mode = EpisodeSpec::Mode::kReproduce, .model = &model},
                  {.perception = camera.get()});
   while (sim.time_s() + 0.5 * scenario.sim.physics_dt_s < options.at_s && sim.Step()) {
+    ThrowIfInterrupted();
   }
   cv::Mat frame;
   std::optional<PanelDetection> d;

@@ -11,6 +11,10 @@
 
 namespace valvesim {
 
+/// `template --width`: at least 64 px (the smallest face the generator draws), at most
+/// kMaxTemplateSide_px (app/input_checks.hpp).
+inline constexpr int kMinTemplateWidth_px = 64;
+
 struct TemplateOptions {
   std::filesystem::path out_file = "assets/panel_template.png";
   std::filesystem::path scenario;  // empty: the default panel geometry

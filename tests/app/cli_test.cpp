@@ -56,7 +56,7 @@ TEST(Cli, ValidateReportsEveryMistakeWithItsPath) {
   })");
   const Result r = Cli("validate " + bad.string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("three.json: /vehicle/mass_kg: expected a number > 0, got the string \"heavy\""));
+  EXPECT_THAT(r.output, HasSubstr("three.json: /vehicle/mass_kg: expected a number in (0, 1e+06], got the string \"heavy\""));
   EXPECT_THAT(r.output, HasSubstr("three.json: /perturbations/0/type: expected one of \"force\", \"impulse\""));
   EXPECT_THAT(r.output, HasSubstr("three.json: /camera/width_px: expected an integer in [16, 4096], got 10"));
 }
