@@ -14,11 +14,18 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 option(VALVESIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(VALVESIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VALVESIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(VALVESIM_FUZZ "Build the libFuzzer targets in fuzz/ (clang; the fuzz preset)" OFF)
 
 # Warnings everywhere; no -ffast-math (it breaks reproducibility).
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(VALVESIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(VALVESIM_FUZZ)
+  # Coverage and sanitizers in every library the fuzz targets link; main comes from libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -45,6 +52,9 @@ if(VALVESIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(VALVESIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(VALVESIM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
