@@ -29,6 +29,7 @@ Interrupted::Interrupted(int signal_number)
       signal_number_(signal_number) {}
 
 void InstallInterruptHandlers() {
+  g_signal = 0;
   struct sigaction action {};
   action.sa_handler = RecordSignal;
   sigemptyset(&action.sa_mask);

@@ -87,16 +87,28 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (schema_cmd->count("--out") > 0 && schema_out.empty()) {
+      throw UsageError("schema -o: the output path is empty; give a file name");
+    }
     if (run_cmd->count("--seed") > 0) run.seed = ParseSeed(run_seed);
     if (demos_cmd->count("--seed") > 0) demos.seed = ParseSeed(demos_seed);
-    if (*run_cmd) return RunCommand(run, std::cout);
-    if (*demos_cmd) return DemosCommand(demos, std::cout);
-    if (*validate_cmd) return ValidateCommand(validate_files, validate_overrides, std::cout);
-    if (*schema_cmd) return SchemaCommand(schema_out, std::cout);
-    if (*learn_cmd) return LearnCommand(learn_opts, std::cout);
-    if (*template_cmd) return TemplateCommand(template_opts, std::cout);
-    if (*render_cmd) return RenderCommand(render_opts, std::cout);
-    if (*detect_cmd) return DetectCommand(detect_opts, std::cout);
+    int rc = kExitInternal;
+    if (*run_cmd) rc = RunCommand(run, std::cout);
+    if (*demos_cmd) rc = DemosCommand(demos, std::cout);
+    if (*validate_cmd) rc = ValidateCommand(validate_files, validate_overrides, std::cout);
+    if (*schema_cmd) rc = SchemaCommand(schema_out, std::cout);
+    if (*learn_cmd) rc = LearnCommand(learn_opts, std::cout);
+    if (*template_cmd) rc = TemplateCommand(template_opts, std::cout);
+    if (*render_cmd) rc = RenderCommand(render_opts, std::cout);
+    if (*detect_cmd) rc = DetectCommand(detect_opts, std::cout);
+    // A signal that arrived while the outputs were being published: they are complete, but
+    // the command was asked to stop.
+    if (const int sig = InterruptSignal(); sig != 0) {
+      std::cerr << "valvesim: " << Interrupted(sig).what()
+                << " at the end; what it wrote is complete\n";
+      return 128 + sig;
+    }
+    return rc;
   } catch (const ScenarioError& e) {
     std::cerr << "valvesim: bad input:\n" << e.what() << "\n";
     return kExitBadInput;

@@ -335,17 +335,10 @@ void SaveDmpModel(const std::filesystem::path& file, const DmpModel& model,
 
 DmpModel LoadDmpModel(const std::filesystem::path& file) {
   const std::string text = ReadTextFile(file);
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    const std::string what = e.what();
-    const auto pos = what.find("] ");
-    throw ScenarioError(
-        file.string(),
-        {{"", "invalid JSON: " + what.substr(pos == std::string::npos ? 0 : pos + 2)}});
-  }
-  return DmpModelFromJson(j, file.string());
+  std::vector<LoadError> errors;  // strict: also 1e999, duplicate keys, excessive nesting
+  const std::optional<Json> j = ParseJsonStrict(text, &errors);
+  if (!j) throw ScenarioError(file.string(), std::move(errors));
+  return DmpModelFromJson(*j, file.string());
 }
 
 }  // namespace valvesim

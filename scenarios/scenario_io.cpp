@@ -119,7 +119,7 @@ void ApplyOverride(Json* resolved, const std::string& assignment) {
   if (std::optional<Json> parsed = ParseJsonStrict(text, &errors)) {
     value = std::move(*parsed);
   } else if (LooksLikeJson(text)) {
-    for (auto& e : errors) e.pointer = pointer;
+    for (auto& e : errors) e.pointer = pointer + e.pointer;
     throw ScenarioError(source, std::move(errors));
   } else {
     value = text;  // a bare word is a string: --set camera/mode=model

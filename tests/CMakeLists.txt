@@ -48,3 +48,17 @@ add_test(NAME scripts.sweep_run_parallel_equals_sequential
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_run_test.py
                  $<TARGET_FILE:valvesim>)
 set_tests_properties(scripts.sweep_run_parallel_equals_sequential PROPERTIES LABELS scripts)
+
+# The bad-input corpus drives the real executable too.
+target_compile_definitions(e2e_bad_input_corpus_test PRIVATE VALVESIM_CLI="$<TARGET_FILE:valvesim>")
+add_dependencies(e2e_bad_input_corpus_test valvesim)
+
+# A run killed at each of its renames (an LD_PRELOAD helper sends the signal).
+add_library(valvesim_rename_killer SHARED e2e/rename_killer.c)
+target_link_libraries(valvesim_rename_killer PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(e2e_interrupted_run_test PRIVATE
+  VALVESIM_CLI="$<TARGET_FILE:valvesim>"
+  VALVESIM_RENAME_KILLER="$<TARGET_FILE:valvesim_rename_killer>")
+add_dependencies(e2e_interrupted_run_test valvesim valvesim_rename_killer)
+# Not instrumented: it is preloaded into the (possibly sanitized) executable.
+set_target_properties(valvesim_rename_killer PROPERTIES COMPILE_OPTIONS "" LINK_OPTIONS "")
