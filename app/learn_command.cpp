@@ -96,6 +96,10 @@ CLI::App* AddLearnSubcommand(CLI::App* app, LearnOptions* o) {
 int LearnCommand(const LearnOptions& o, std::ostream& out) {
   const Scenario s = LoadSettings(o);
   CheckOutputFile(o.out_file, "the model file");  // before any work (OutputError, exit 2)
+  std::vector<fs::path> inputs = o.demos;
+  inputs.push_back(o.scenario);
+  for (const auto& f : s.demonstrations.files) inputs.emplace_back(f);
+  CheckNotAnInput(o.out_file, inputs);
   const std::vector<Demonstration> demos = ReadDemos(o, s);
   DmpModel model;
   try {

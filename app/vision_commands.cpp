@@ -129,7 +129,10 @@ int DetectCommand(const DetectOptions& options, std::ostream& out) {
   bool scaled = false;
   const CameraParams camera = CameraForImage(options, image, &scaled);
   const PanelParams panel;
-  if (!options.annotated_out.empty()) PrepareOutput(options.annotated_out, "the annotated image");
+  if (!options.annotated_out.empty()) {
+    PrepareOutput(options.annotated_out, "the annotated image");
+    CheckNotAnInput(options.annotated_out, {options.image, tpl_file, options.camera_file});
+  }
   std::optional<VisionPipeline> built;
   try {
     built.emplace(camera, panel, VisionParams{}, tpl);
@@ -166,6 +169,7 @@ int TemplateCommand(const TemplateOptions& options, std::ostream& out) {
     panel = LoadScenarioFile(options.scenario, load).panel;
   }
   PrepareOutput(options.out_file, "the template");
+  CheckNotAnInput(options.out_file, {options.scenario});
   const cv::Mat image = GeneratePanelTemplate(panel, options.width_px);
   WritePng(options.out_file, image);
   out << "wrote " << options.out_file.string() << " (" << image.cols << "x" << image.rows
@@ -186,6 +190,7 @@ int RenderCommand(const RenderOptions& options, std::ostream& out) {
   CheckScenarioInputs(scenario, options.scenario.string(), {.camera = true});
   CheckRenderingAvailable(scenario);
   PrepareOutput(options.out_file, "the frame");
+  CheckNotAnInput(options.out_file, {options.scenario, scenario.panel.template_image});
   // The episode `valvesim run` plays (the same model, perception and seed) up to --at; the
   // frame is the last one its camera took, with what vision made of it then.
   ModelSource source;

@@ -101,6 +101,16 @@ void CheckOutputFile(const fs::path& file, const std::string& what) {
   CheckWritableFolder(file.parent_path(), what + " " + file.string());
 }
 
+void CheckNotAnInput(const fs::path& file, const std::vector<fs::path>& inputs) {
+  for (const fs::path& input : inputs) {
+    std::error_code ec;
+    if (!input.empty() && fs::equivalent(file, input, ec)) {
+      throw OutputError("cannot write " + file.string() + ": it is an input of this command (" +
+                        input.string() + "); choose another output");
+    }
+  }
+}
+
 void WriteFileAtomically(const fs::path& file, std::string_view content) {
   CheckOutputFile(file, "the file");
   const fs::path tmp = TemporaryPathFor(file);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace valvesim {
 
@@ -32,6 +33,11 @@ void CheckOutputFile(const std::filesystem::path& file, const std::string& what)
 
 /// Throws OutputError unless `folder` is an existing folder this process may write.
 void CheckWritableFolder(const std::filesystem::path& folder, const std::string& what);
+
+/// Throws OutputError when `file` is one of `inputs` (the same file by another name too):
+/// writing it would destroy what the command reads.
+void CheckNotAnInput(const std::filesystem::path& file,
+                     const std::vector<std::filesystem::path>& inputs);
 
 /// Writes `content` to `file` atomically (see above). Throws OutputError.
 void WriteFileAtomically(const std::filesystem::path& file, std::string_view content);

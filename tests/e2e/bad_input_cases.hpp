@@ -267,6 +267,12 @@ inline std::vector<BadInputCase> OutputCases() {
       {"TemplateOutputUnwritable", "template -o /proc/valvesim/t.png", {"/proc/valvesim"}},
       {"RenderOutputIsAFolder", "render {dir}/good.json -o {dir}/folder",
        {"cannot write the frame: ", "folder is a folder"}},
+      {"LearnOutputIsTheDemonstration", "learn {dir}/demo_header.csv -o {dir}/demo_header.csv",
+       {"demo_header.csv: it is an input of this command"}},
+      {"RenderOutputIsTheScenario", "render {dir}/good.json -o {dir}/good.json",
+       {"good.json: it is an input of this command"}},
+      {"DetectAnnotatedIsTheImage", "detect {dir}/image.png -o {dir}/image.png",
+       {"image.png: it is an input of this command"}},
       {"DetectAnnotatedIsAFolder", "detect {dir}/image.png -o {dir}/folder",
        {"cannot write the annotated image: ", "folder is a folder"}},
   };
