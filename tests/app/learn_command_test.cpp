@@ -10,6 +10,7 @@
 #include "dmp_synthetic_demos.hpp"
 #include "scenarios/demonstration_io.hpp"
 #include "scenarios/dmp_io.hpp"
+#include "scenarios/output_files.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "test_support.hpp"
 
@@ -99,7 +100,7 @@ TEST_F(LearnCommandTest, BadInputNamesTheFile) {
   }
   o.overrides = {};
   o.out_file = dir_ / "absent" / "model.json";
-  EXPECT_THROW(LearnCommand(o, out), UsageError);
+  EXPECT_THROW(LearnCommand(o, out), OutputError);  // the file system's refusal, exit 2
   o.demos = {};
   o.out_file = dir_ / "model.json";
   EXPECT_THROW(LearnCommand(o, out), UsageError);

@@ -33,23 +33,28 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
   return s;
 }
 
-// Every file under `root` (hidden ones too) with its content; folders as "<dir>".
-std::map<std::string, std::string> Snapshot(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator();
-       ++it) {
-    const std::string rel = fs::relative(it->path(), root).string();
-    if (it->is_symlink()) {
-      files[rel] = "<link>";
-      it.disable_recursion_pending();
-    } else if (it->is_directory()) {
-      files[rel] = "<dir>";
-    } else if (it->is_regular_file() && it->file_size() < (1u << 20)) {
-      files[rel] = testing::ReadFile(it->path());
+// Every file under `root` (hidden ones too) with its content; folders as "<dir>", links as
+// "<link>" (not followed: the corpus has a link loop).
+void Walk(const fs::path& root, const fs::path& dir, std::map<std::string, std::string>* files) {
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string rel = entry.path().lexically_relative(root).string();
+    const fs::file_status st = fs::symlink_status(entry.path());
+    if (fs::is_symlink(st)) {
+      (*files)[rel] = "<link>";
+    } else if (fs::is_directory(st)) {
+      (*files)[rel] = "<dir>";
+      Walk(root, entry.path(), files);
+    } else if (fs::file_size(entry.path()) < (1u << 20)) {
+      (*files)[rel] = testing::ReadFile(entry.path());
     } else {
-      files[rel] = "<size " + std::to_string(it->is_regular_file() ? it->file_size() : 0) + ">";
+      (*files)[rel] = "<size " + std::to_string(fs::file_size(entry.path())) + ">";
     }
   }
+}
+
+std::map<std::string, std::string> Snapshot(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  Walk(root, root, &files);
   return files;
 }
 
@@ -156,6 +161,12 @@ Result RunCli(const std::string& args) {
 }
 
 class BadInput : public ::testing::TestWithParam<BadInputCase> {};
+
+}  // namespace
+
+void PrintTo(const BadInputCase& c, std::ostream* os) { *os << c.name << ": " << c.args; }
+
+namespace {
 
 TEST_P(BadInput, ExitsTwoWithAMessageAndLeavesNothingBehind) {
   const BadInputCase& c = GetParam();

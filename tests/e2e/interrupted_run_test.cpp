@@ -63,7 +63,10 @@ class InterruptedRun : public ::testing::Test {
     EXPECT_LE(fresh.exit_code, 1) << fresh.output;
     earlier_ = Contents(dir_ / "earlier");
     new_ = Contents(dir_ / "new");
-    const std::smatch m = Match(fresh.output, std::regex("renames: (\\d+)"));
+    // Counted over an existing result, as every stopped run below meets it.
+    const Result counted = StopAt(0, false, 0);
+    fs::remove_all(dir_ / "out");
+    const std::smatch m = Match(counted.output, std::regex("renames: (\\d+)"));
     renames_ = m.empty() ? 0 : std::stoi(m[1]);
   }
 
@@ -116,8 +119,9 @@ TEST_F(InterruptedRun, TheTwoResultsDifferAndEveryFileIsRenamedIntoPlace) {
   EXPECT_NE(earlier_, new_);
   EXPECT_TRUE(new_.count("metrics.json") && new_.count("trajectory.csv") &&
               new_.count("events.jsonl") && new_.count("scenario.resolved.json"));
-  // trajectory, events, model, resolved scenario, metrics, timing, and the folder itself.
-  EXPECT_GE(renames_, 7);
+  // trajectory, events, model, resolved scenario, metrics, timing, then the folder itself: a
+  // rename that fails over the earlier result, and the exchange.
+  EXPECT_GE(renames_, 8);
 }
 
 TEST_F(InterruptedRun, SigkillAtAnyRenameLeavesTheEarlierOrTheNewResult) {
@@ -132,7 +136,7 @@ TEST_F(InterruptedRun, SigkillAtAnyRenameLeavesTheEarlierOrTheNewResult) {
   const Result clean = Run(dir_ / "out", 2, "");
   EXPECT_LE(clean.exit_code, 1) << clean.output;
   EXPECT_EQ(Contents(dir_ / "out"), new_);
-  EXPECT_THAT(Leftovers(), ::testing::IsEmpty());
+  EXPECT_TRUE(Leftovers().empty()) << Leftovers().front();
 }
 
 TEST_F(InterruptedRun, SigtermAtAnyRenameExitsNonZeroAndLeavesNothingTemporary) {
@@ -141,7 +145,7 @@ TEST_F(InterruptedRun, SigtermAtAnyRenameExitsNonZeroAndLeavesNothingTemporary) 
       const Result r = StopAt(n, after, SIGTERM);
       EXPECT_EQ(r.exit_code, 128 + SIGTERM) << "rename " << n << "\n" << r.output;
       ExpectWholeResult(n, after);
-      EXPECT_THAT(Leftovers(), ::testing::IsEmpty()) << "rename " << n;
+      EXPECT_TRUE(Leftovers().empty()) << "rename " << n << ": " << Leftovers().front();
     }
   }
 }

@@ -157,5 +157,32 @@ TEST_F(ScenarioIoTest, UnreadableFileIsAnError) {
   EXPECT_THROW(LoadScenarioFile(dir_.path() / "absent.json", options_), ScenarioError);
 }
 
+
+TEST_F(ScenarioIoTest, StrictJsonAndReferencesToItselfAreErrors) {
+  EXPECT_THAT(ErrorOf(R"({"seed": 1, "seed": 2})"), HasSubstr("s.json: /seed: duplicate key"));
+  EXPECT_THAT(ErrorOf(R"({"seed": 1e999})"), HasSubstr("within a double's range"));
+  EXPECT_THAT(ErrorOf(R"({"demonstrations": {"files": ["s.json"]}})"),
+              HasSubstr("/demonstrations/files/0: expected a demonstration CSV file, got the "
+                        "scenario file itself"));
+  options_.overrides = {R"(current={"model": "step", "model": "none"})"};
+  EXPECT_THAT(ErrorOf("{}"), HasSubstr("/current/model: duplicate key"));
+  options_.overrides = {"vehicle/mass_kg=1e999"};
+  EXPECT_THAT(ErrorOf("{}"), HasSubstr("--set vehicle/mass_kg=1e999: /vehicle/mass_kg: expected "
+                                       "numbers within a double's range"));
+}
+
+TEST_F(ScenarioIoTest, InputFilesAreRegularAndBounded) {
+  const auto big = dir_.Write("big.json", "{}");
+  std::filesystem::resize_file(big, kMaxInputFileBytes + 1);
+  EXPECT_THROW(ReadTextFile(big), ScenarioError);
+  try {
+    ReadTextFile("/dev/zero");
+    FAIL() << "no exception";
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/dev/zero: expected a regular file, got a device"));
+  }
+  EXPECT_EQ(ReadTextFile(dir_.Write("t.txt", "abc")), "abc");
+}
+
 }  // namespace
 }  // namespace valvesim
