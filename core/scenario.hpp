@@ -59,7 +59,7 @@ struct SimParams {
              [&] { return RateGot(physics_dt_s, control_rate_hz); });
     a->Check(DividesPhysicsRate(physics_dt_s, log_rate_hz), "log_rate_hz", kRateRule,
              [&] { return RateGot(physics_dt_s, log_rate_hz); });
-    // trajectory.csv: about 2 kB a row (rows of ~110 numbers); 1e6 rows are 2 GB.
+    // trajectory.csv: about 1.2 kB a row (~110 numbers); 1e6 rows are 1.2 GB.
     a->Check(duration_s * log_rate_hz <= kMaxLogRows, "log_rate_hz",
              "duration_s * log_rate_hz <= 1e6 rows of trajectory.csv",
              [&] { return FormatNumber(duration_s * log_rate_hz) + " rows"; });
