@@ -15,10 +15,20 @@ function(valvesim_add_fuzzer name)
 endfunction()
 
 add_custom_target(valvesim_fuzzers)
-valvesim_add_fuzzer(scenario LIBS valvesim_scenarios)
-valvesim_add_fuzzer(override LIBS valvesim_scenarios)
-valvesim_add_fuzzer(demonstration LIBS valvesim_scenarios)
-valvesim_add_fuzzer(model LIBS valvesim_scenarios)
+# The parsers and what they call, without the rest of core/ (an instrumented build of
+# everything is slow): the scenario, demonstration and model readers, the rules and the DMP.
+file(GLOB VALVESIM_FUZZ_PARSER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.cpp)
+foreach(_src scenario thruster_allocation dmp dmp_learn panel_model vehicle_model frames
+        camera_model)
+  list(APPEND VALVESIM_FUZZ_PARSER_SOURCES ${PROJECT_SOURCE_DIR}/core/${_src}.cpp)
+endforeach()
+add_library(valvesim_fuzz_parsers STATIC ${VALVESIM_FUZZ_PARSER_SOURCES})
+target_link_libraries(valvesim_fuzz_parsers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_include_directories(valvesim_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR})
+valvesim_add_fuzzer(scenario LIBS valvesim_fuzz_parsers)
+valvesim_add_fuzzer(override LIBS valvesim_fuzz_parsers)
+valvesim_add_fuzzer(demonstration LIBS valvesim_fuzz_parsers)
+valvesim_add_fuzzer(model LIBS valvesim_fuzz_parsers)
 valvesim_add_fuzzer(detect SOURCES ${PROJECT_SOURCE_DIR}/app/input_checks.cpp
                     LIBS valvesim_vision valvesim_scenarios)
 

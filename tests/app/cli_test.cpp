@@ -1,9 +1,9 @@
 // The valvesim executable's contract: exit codes, --help and --version, validate's output.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdio>
-#include <sys/wait.h>
 
 #include "test_support.hpp"
 
@@ -35,7 +35,8 @@ TEST(Cli, HelpAndVersion) {
   const Result v = Cli("--version");
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_THAT(v.output, HasSubstr("valvesim "));
-  for (const char* sub : {"run", "validate", "schema", "demos", "learn", "template", "render", "detect"}) {
+  for (const char* sub :
+       {"run", "validate", "schema", "demos", "learn", "template", "render", "detect"}) {
     const Result h = Cli(std::string(sub) + " --help");
     EXPECT_EQ(h.exit_code, 0) << sub;
     EXPECT_THAT(h.output, HasSubstr("Usage")) << sub;
@@ -56,13 +57,18 @@ TEST(Cli, ValidateReportsEveryMistakeWithItsPath) {
   })");
   const Result r = Cli("validate " + bad.string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("three.json: /vehicle/mass_kg: expected a number in (0, 1e+06], got the string \"heavy\""));
-  EXPECT_THAT(r.output, HasSubstr("three.json: /perturbations/0/type: expected one of \"force\", \"impulse\""));
-  EXPECT_THAT(r.output, HasSubstr("three.json: /camera/width_px: expected an integer in [16, 4096], got 10"));
+  EXPECT_THAT(r.output, HasSubstr("three.json: /vehicle/mass_kg: expected a number in (0, 1e+06], "
+                                  "got the string \"heavy\""));
+  EXPECT_THAT(
+      r.output,
+      HasSubstr("three.json: /perturbations/0/type: expected one of \"force\", \"impulse\""));
+  EXPECT_THAT(r.output,
+              HasSubstr("three.json: /camera/width_px: expected an integer in [16, 4096], got 10"));
 }
 
 TEST(Cli, ValidateAcceptsTheShippedScenarios) {
-  for (const auto& entry : std::filesystem::directory_iterator(testing::SourceDir() / "scenarios")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(testing::SourceDir() / "scenarios")) {
     const auto p = entry.path();
     if (p.extension() != ".json" || p.filename() == "valvesim.schema.json") continue;
     const Result r = Cli("validate " + p.string());
@@ -84,6 +90,29 @@ TEST(Cli, SchemaPrintsAJsonSchema) {
   const Result r = Cli("schema");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("\"$schema\": \"https://json-schema.org/draft/2020-12/schema\""));
+}
+
+// A full disk (here a file size limit, which fails the writes the same way) is the machine's
+// problem: exit 2, a message naming the file and the system's reason, nothing published.
+TEST(Cli, RunThatCannotWriteItsOutputsExitsTwoAndPublishesNothing) {
+  TempDir dir;
+  const std::string cmd = "sh -c 'ulimit -f 64; " + std::string(VALVESIM_CLI) + " run " +
+                          (testing::SourceDir() / "scenarios" / "nominal.json").string() +
+                          " --set camera/mode=model --set sim/duration_s=30 --no-progress -o " +
+                          (dir / "out").string() + "' 2>&1";
+  Result r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("valvesim: output error: cannot write "));
+  EXPECT_THAT(r.output, HasSubstr("File too large"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
+                          std::filesystem::directory_iterator()),
+            0);
 }
 
 }  // namespace

@@ -150,5 +150,41 @@ TEST_F(InterruptedRun, SigtermAtAnyRenameExitsNonZeroAndLeavesNothingTemporary) 
   }
 }
 
+// A signal in the middle of the work (not at a rename): run and demos stop within a second or
+// so, exit 128 + signal, and leave the earlier result and nothing else.
+TEST_F(InterruptedRun, SigintOrSigtermMidRunStopsPromptlyAndCleanly) {
+  fs::remove_all(dir_ / "out");
+  fs::copy(dir_ / "earlier", dir_ / "out", fs::copy_options::recursive);
+  const auto scenario = dir_.Write("long.json", testing::ReadFile(scenario_));
+  struct Case {
+    std::string command;
+    int signal;
+  };
+  const Case cases[] = {
+      // Turning the valve at 0.1 mrad/s keeps the run going to the 3000 s limit.
+      {"run " + scenario.string() +
+           " --no-progress --set sim/duration_s=3000 --set task/turn_rate_rad_s=1e-4 -o " +
+           (dir_ / "out").string(),
+       SIGINT},
+      {"demos " + scenario.string() + " -n 5 -o " + (dir_ / "demos_out").string(), SIGTERM},
+  };
+  for (const Case& c : cases) {
+    // The signal comes 2 s after the start, from outside; the elapsed time is measured.
+    const std::string script = std::string(VALVESIM_CLI) + " " + c.command +
+                               " & pid=$!; sleep 2; kill -" + std::to_string(c.signal) +
+                               " $pid; start=$(date +%s%N); wait $pid; rc=$?; " +
+                               "echo rc=$rc ms=$((($(date +%s%N) - start) / 1000000))";
+    const Result r = Sh("sh -c '" + script + "'");
+    const std::smatch rc = Match(r.output, std::regex("rc=(\\d+) ms=(\\d+)"));
+    ASSERT_FALSE(rc.empty()) << r.output;
+    EXPECT_EQ(std::stoi(rc[1]), 128 + c.signal) << c.command << "\n" << r.output;
+    EXPECT_LT(std::stoi(rc[2]), 3000) << "stopping took too long";
+    EXPECT_EQ(Contents(dir_ / "out"), earlier_) << c.command;
+    EXPECT_FALSE(fs::exists(dir_ / "demos_out"));
+    const auto extra = Leftovers();
+    EXPECT_TRUE(extra.size() == 1 && extra[0] == "long.json") << extra.size();
+  }
+}
+
 }  // namespace
 }  // namespace valvesim
