@@ -3,18 +3,20 @@
 # for SECONDS (default 25) on its corpus: the committed seeds in fuzz/corpus/<target>/ plus the
 # shipped files that fit it. Stops at the first crash, leaving the input in build/fuzz/crashes/.
 #   scripts/fuzz.sh [SECONDS] [TARGET...]    targets: scenario override demonstration model
-#                                            detect sweep (default: all)
-# The long campaign (10 minutes per target, one at a time) is: scripts/fuzz.sh 600
+#                                            sweep detect (default: all)
+# Only the named targets are built: detect needs the instrumented vision and core libraries
+# (a long build), the others only the parsers. CI runs every target but detect for 25 s each
+# (.ci/run); the long campaign (10 minutes per target, one at a time) is: scripts/fuzz.sh 600
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-25}"
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(scenario override demonstration model detect sweep)
+((${#targets[@]})) || targets=(scenario override demonstration model sweep detect)
 
 cd "$root"
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz --parallel "$(nproc)"
+cmake --build build/fuzz --parallel "$(nproc)" --target "${targets[@]/#/fuzz_}"
 
 work="$root/build/fuzz/work"
 mkdir -p "$work" "$root/build/fuzz/crashes"
