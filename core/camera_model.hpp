@@ -25,7 +25,9 @@ struct CameraParams {
   double far_m = 30.0;
   double image_noise_std = 0.0;     // seeded Gaussian noise on 8-bit intensities
   double blur_sigma_px = 0.0;       // Gaussian blur (0 = none)
-  // Noise of the "model" mode's detections (relative panel position and yaw).
+  // Noise of the "model" mode's detections: the panel's centre displaced by
+  // model_position_noise_m per axis and the panel turned about its own centre by
+  // model_yaw_noise_deg per axis (sim/detection_model.hpp), whatever its distance.
   // Calibrated on the rendered pipeline, whose median errors are 2-3 mm and 0.5 deg between
   // 0.7 and 2.5 m (tests/vision): 4 mm per axis keeps the model a little pessimistic.
   double model_position_noise_m = 0.004;

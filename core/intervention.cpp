@@ -242,6 +242,9 @@ void Intervention::StartGrasp(const InterventionInputs& in) {
   hold_latched_ = true;
   q_hold_ = cmd_.q_target;
   cmd_.gripper = GripperCommand::kClose;
+  grasp_offset_sum_m_ = Vec3::Zero();
+  grasp_angle_sum_rad_ = 0.0;
+  grasp_samples_ = 0;
   Enter(TaskPhase::kGrasp, in.t_s);
 }
 
@@ -256,6 +259,11 @@ void Intervention::Grasp(const InterventionInputs& in) {
     cmd_.q_target = q_hold_;
     Hold(in);
   }
+  if (in.X_WV) {  // the estimate over the closing, for the check once the jaws hold
+    grasp_offset_sum_m_ += cmd_.X_VE.translation();
+    grasp_angle_sum_rad_ += GraspAngleError(cmd_.X_VE.linear());
+    ++grasp_samples_;
+  }
   const double patience_s = arm_.gripper.close_time_s + 2.0;
   if (in.gripper == GripperState::kGrasped) {
     if (mode_ == Mode::kDemonstrate) {
@@ -265,11 +273,13 @@ void Intervention::Grasp(const InterventionInputs& in) {
       return;
     }
     // A grasp that is to turn the valve: the jaws centred on the cross-bar, the roll axis on
-    // the stem, as far as the estimate tells.
-    const double off_m = cmd_.X_VE.translation().norm();
-    const double off_rad = GraspAngleError(cmd_.X_VE.linear());
-    if (in.X_WV && (off_m > task_.grasp_position_tolerance_m / 2.0 ||
-                    off_rad > DegToRad(task_.grasp_angle_tolerance_deg) / 2.0)) {
+    // the stem, as far as the estimate tells - averaged over the closing, since one tick's
+    // estimate is a few millimetres noisy.
+    const double n = std::max(1, grasp_samples_);
+    const double off_m = (grasp_offset_sum_m_ / n).norm();
+    const double off_rad = grasp_angle_sum_rad_ / n;
+    if (grasp_samples_ > 0 && (off_m > task_.grasp_position_tolerance_m / 2.0 ||
+                               off_rad > DegToRad(task_.grasp_angle_tolerance_deg) / 2.0)) {
       RetryOrFail(in, "", "");
       if (cmd_.phase == TaskPhase::kRetreat) return;
     }
@@ -287,8 +297,10 @@ void Intervention::Grasp(const InterventionInputs& in) {
 void Intervention::RetryOrFail(const InterventionInputs& in, std::string outcome,
                                std::string reason) {
   // A re-approach replays the DMP from its start: allow its duration and the retreat.
+  const double turn_s = std::abs(DegToRad(task_.turn_deg)) / task_.turn_rate_rad_s;
   const double needed_s = (dmp_ ? dmp_->model().duration_s : 0.0) + kRetreatTimeout_s +
-                          task_.grasp_settle_s + arm_.gripper.close_time_s;
+                          task_.grasp_settle_s + 2.0 * arm_.gripper.close_time_s + turn_s +
+                          kTurnSettle_s;
   if (mode_ == Mode::kReproduce && retries_left_ > 0 &&
       in.t_s + needed_s < scenario_.sim.duration_s) {
     --retries_left_;

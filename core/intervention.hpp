@@ -156,6 +156,9 @@ class Intervention {
   double turn_settled_since_s_ = -1.0;
   std::optional<Pose3> X_WV_last_;     // the latest valve estimate seen
   int retries_left_ = 0;
+  Vec3 grasp_offset_sum_m_ = Vec3::Zero();  // grasp: estimated p_VE summed over the closing
+  double grasp_angle_sum_rad_ = 0.0;        // ... and the jaws' angle error
+  int grasp_samples_ = 0;
   double settled_since_s_ = -1.0;  // reach: since when E has been within the trigger
   double played_out_s_ = -1.0;     // reach: when the DMP finished playing out
   bool hold_latched_ = false;      // X_WB_hold_ holds a real pose

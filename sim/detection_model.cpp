@@ -68,13 +68,19 @@ bool DetectionModel::Detect(const Pose3& X_WB, std::span<const double> valve_ang
   PanelDetection& d = *out;
   d.inliers = 0;
   d.reprojection_rms_px = 0.0;
-  // Invert X_CP_true = exp(dtheta) X_CP + dp.
+  // As a pose estimate errs: the panel turned about its own centre (by dtheta, C axes) and its
+  // centre displaced (by dp), so the centre's error is model_position_noise_m however far the
+  // panel is. In the detection convention (X_CP_true = exp(dtheta) X_CP + dp', core/
+  // detection.hpp) that is dp' = dp + [p_CP]x dtheta: the covariance correlates the two.
   const Mat3 R_undo = RotationFromVector(-dtheta_C);
-  d.X_CP = MakePose(R_undo * X_CP_true.linear(), R_undo * (X_CP_true.translation() - dp_C));
-  Vec6 var;
-  var << Vec3::Constant(camera_.model_position_noise_m * camera_.model_position_noise_m),
-      Vec3::Constant(std::pow(DegToRad(camera_.model_yaw_noise_deg), 2));
-  d.cov_CP = var.asDiagonal();
+  d.X_CP = MakePose(R_undo * X_CP_true.linear(), X_CP_true.translation() - dp_C);
+  const double var_p = camera_.model_position_noise_m * camera_.model_position_noise_m;
+  const double var_theta = std::pow(DegToRad(camera_.model_yaw_noise_deg), 2);
+  const Mat3 S = Skew(d.X_CP.translation());
+  d.cov_CP.topLeftCorner<3, 3>() = var_p * Mat3::Identity() + var_theta * S * S.transpose();
+  d.cov_CP.topRightCorner<3, 3>() = var_theta * S;
+  d.cov_CP.bottomLeftCorner<3, 3>() = var_theta * S.transpose();
+  d.cov_CP.bottomRightCorner<3, 3>() = var_theta * Mat3::Identity();
   if (outlier) {
     const double norm = outlier_dir.norm();
     const Vec3 dir = norm > 0.0 ? Vec3(outlier_dir / norm) : Vec3::UnitX();

@@ -88,8 +88,30 @@ TEST(DetectionModel, NoiseMatchesTheReportedCovariance) {
       EXPECT_NEAR(mc(i, j), reported(i, j), 0.04 * scale) << i << "," << j;
     }
   }
-  EXPECT_NEAR(reported(0, 0), 0.02 * 0.02, 1e-15);
   EXPECT_NEAR(reported(5, 5), std::pow(DegToRad(2.0), 2), 1e-15);
+}
+
+TEST(DetectionModel, ThePanelCentreErrsByThePositionNoiseAtAnyDistance) {
+  // The rotation noise turns the panel about its own centre, as a pose estimate errs: it must
+  // not swing the centre by the range times the angle (2 deg at 1.4 m would be 5 cm).
+  Scenario s = TestScenario();
+  s.camera.model_position_noise_m = 0.004;
+  s.camera.model_yaw_noise_deg = 2.0;
+  DetectionModel m(s);
+  const std::vector<double> angles = {0.0, 0.0, 0.0, 0.0};
+  for (const double back_m : {0.0, 0.8}) {
+    const Pose3 X_WB = VehicleAt(kStart - Vec3(back_m, 0.0, 0.0), 0.0);
+    const Vec3 p_true = m.TrueX_CP(X_WB).translation();
+    Vec3 sum_sq = Vec3::Zero();
+    const int n = 4000;
+    for (int i = 0; i < n; ++i) {
+      const std::optional<PanelDetection> d = m.Detect(X_WB, angles);
+      ASSERT_TRUE(d.has_value());
+      sum_sq += (d->X_CP.translation() - p_true).cwiseAbs2();
+    }
+    const Vec3 std_m = (sum_sq / n).cwiseSqrt();
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(std_m[a], 0.004, 0.0004) << "axis " << a;
+  }
 }
 
 TEST(DetectionModel, ValveAnglesAreNoisyModuloPiAndOnlyForValvesInTheImage) {
