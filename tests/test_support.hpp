@@ -1,10 +1,9 @@
 #pragma once
 // Shared test helpers: temporary folders, inline scenario files, tolerance checks.
 #include <gtest/gtest.h>
-
-#include <cstdlib>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
