@@ -1,8 +1,9 @@
 #pragma once
-// Parameters of the dynamic movement primitive (core/dmp.hpp): Kormushev et al. (2011) as the
-// paper's authors coded it (DESIGN.md, "Reference numbers"), plus the documented choices of
-// this implementation. Scenario section "dmp"; immutable after load. Cross-field constraints
-// are checked by DmpParamIssues (core/dmp.hpp), which ValidateScenario and LearnDmp both call.
+// Parameters of the dynamic movement primitive (core/dmp.hpp, docs/dmp.md): Kormushev et al.
+// (2011) as the paper's authors coded it, plus the documented choices of this implementation
+// (the basis width relative to the Gaussian spacing, the ridge, the end blend, the checks).
+// Scenario section "dmp" (DmpSection); immutable after load. Cross-field constraints are
+// checked by DmpParamIssues (core/dmp.hpp), which ValidateScenario and LearnDmp both call.
 #include <string>
 
 #include "core/serialize.hpp"
@@ -22,12 +23,17 @@ struct DmpParams {
   bool refit_attractors = true;     // re-solve mu_i for the learned K_i^P (see core/dmp.hpp)
   bool pin_goal = true;             // last attractor = the demonstrations' mean end pose
   double alpha = 1.0;               // canonical decay s' = -alpha s, 1/s
-  double variance_factor = 0.8;     // Gaussian variance in time = variance_factor * T / K, s^2
+  double basis_width = 0.7;         // Gaussian standard deviation / centre spacing T/(K-1)
+  double ridge = 1e-6;              // least-squares pull of mu_i toward the target at c_i
   std::string orientation = "rpy";  // "rpy": Euler angles as 3 more variables; "quaternion"
 
   // --- Preprocessing of the demonstrations ---
   int num_samples = 500;     // each demonstration is resampled to this many points
   int smoothing_points = 5;  // centred moving average before each differentiation (1: off)
+
+  // --- Checks of a learned model (DmpReportProblem, core/dmp_report.hpp) ---
+  double max_condition_number = 1e6;  // of the Gaussian basis on the learning grid
+  double post_end_tolerance = 0.05;   // largest deviation from the goal after T / movement size
 
   // --- Reproduction ---
   double max_substep_s = 0.01;  // Step(dt) integrates in substeps no longer than this, s
@@ -38,7 +44,7 @@ struct DmpParams {
   template <class A>
   void Serialize(A* a) {
     a->Visit("num_basis", &num_basis,
-             {.doc = "number K of Gaussians equally spaced in phase time (>= 2)", .min = 0});
+             {.doc = "number K of Gaussians equally spaced in phase time (>= 2)", .min = 0, .max = 1000});
     a->Visit("kp", &kp,
              {.doc = "stiffness of the learning targets and of stiffness \"scalar\", 1/s^2",
               .min = 0.0,
@@ -69,20 +75,37 @@ struct DmpParams {
     a->Visit(
         "alpha", &alpha,
         {.doc = "canonical system decay s' = -alpha s, 1/s", .min = 0.0, .exclusive_min = true});
-    a->Visit("variance_factor", &variance_factor,
-             {.doc = "Gaussian variance in time = variance_factor * T / K (T: mean duration), s^2",
+    a->Visit("basis_width", &basis_width,
+             {.doc = "standard deviation of each Gaussian in units of the centre spacing "
+                     "T/(K-1); above ~1.5 the basis becomes ill-conditioned",
               .min = 0.0,
               .exclusive_min = true});
+    a->Visit("ridge", &ridge,
+             {.doc = "weight of the pull of each attractor toward the learning target at its "
+                     "centre, relative to the mean diagonal of the least-squares normal matrix",
+              .min = 0.0});
     a->Visit("orientation", &orientation,
              {.doc = "\"rpy\": roll, pitch, yaw as three more variables (the paper); "
-                     "\"quaternion\": geodesic orientation error log(q_mu q^-1)",
+                     "\"quaternion\": rotation vector relative to the goal orientation",
               .one_of = {"rpy", "quaternion"}});
     a->Visit("num_samples", &num_samples,
-             {.doc = "points each demonstration is resampled to over its duration", .min = 0});
+             {.doc = "points each demonstration is resampled to over its duration (>= 3)",
+              .min = 0,
+              .max = 100000});
     a->Visit("smoothing_points", &smoothing_points,
              {.doc = "width of the centred moving average applied before each finite "
                      "difference (odd; 1: no smoothing)",
               .min = 1});
+    a->Visit("max_condition_number", &max_condition_number,
+             {.doc = "learning refuses a basis whose condition number on the learning grid "
+                     "exceeds this",
+              .min = 1.0});
+    a->Visit("post_end_tolerance", &post_end_tolerance,
+             {.doc = "learning refuses a model whose rollout strays from the goal after the "
+                     "demonstrations' end T (to 2 T) by more than this fraction of the "
+                     "movement's size",
+              .min = 0.0,
+              .exclusive_min = true});
     a->Visit("max_substep_s", &max_substep_s,
              {.doc = "longest integration substep of the reproduction, s",
               .min = 0.0,
@@ -97,6 +120,23 @@ struct DmpParams {
     a->Visit("phase_stop_rotation_weight_m_per_rad", &phase_stop_rotation_weight_m_per_rad,
              {.doc = "weight w of the orientation error in e^2 = |dp|^2 + (w dtheta)^2, m/rad",
               .min = 0.0});
+  }
+};
+
+/// The scenario's "dmp" section: the parameters, and optionally a saved model to reproduce
+/// instead of learning. With a model, its learned parameters apply (it was learned with
+/// them) and the scenario's reproduction fields (phase, phase_stop_*, max_substep_s) replace
+/// the model's, exactly as if it had been learned from this scenario.
+struct DmpSection : DmpParams {
+  std::string model;  // a model file (scenarios/dmp_io.hpp); empty: learn
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("model", &model,
+             {.doc = "a saved model (valvesim learn) to reproduce instead of learning from the "
+                     "demonstrations, relative to the scenario file; empty: learn",
+              .is_path = true});
+    DmpParams::Serialize(a);
   }
 };
 

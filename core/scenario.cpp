@@ -168,7 +168,7 @@ std::vector<ScenarioIssue> ValidateScenario(const Scenario& s) {
   for (const DmpParamIssue& issue : DmpParamIssues(s.dmp)) {
     c.Add("/dmp/" + issue.field, issue.message);
   }
-  if (s.demonstrations.files.empty() && s.demonstrations.pilot_count < 1) {
+  if (s.dmp.model.empty() && s.demonstrations.files.empty() && s.demonstrations.pilot_count < 1) {
     c.Add("/demonstrations/pilot_count",
           "`demonstrations.pilot_count >= 1` when demonstrations.files is empty, got " +
               std::to_string(s.demonstrations.pilot_count));

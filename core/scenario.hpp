@@ -138,7 +138,7 @@ struct Scenario {
   CameraParams camera;
   VisionParams vision;
   DemonstrationSetParams demonstrations;
-  DmpParams dmp;
+  DmpSection dmp;
   ControllerParams controller;
   PilotParams pilot;
   OutputParams output;
