@@ -72,10 +72,12 @@ fs::path DataDir() {
 
 namespace {
 
-// Writes the learned model and the pilot's demonstrations beside the results.
+// Writes the model (learned or loaded), its report, and the pilot's demonstrations recorded
+// now beside the results.
 void WriteModelOutputs(const fs::path& dir, const DmpModel& model, const ModelSource& source) {
-  SaveDmpModel(dir / "model.json", model, "learned by valvesim run");
-  if (source.kind != "pilot") return;
+  SaveDmpModel(dir / "model.json", model, "the model valvesim run reproduced");
+  WriteFileAtomic(dir / "model.report.json", DmpReportToJson(model, source.report).dump(2) + "\n");
+  if (source.recorded.empty()) return;
   fs::create_directories(dir / "demos");
   for (std::size_t k = 0; k < source.recorded.size(); ++k) {
     char name[32];
@@ -104,8 +106,8 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   const double t_start = clock.Seconds();
   const fs::path file =
       options.scenario.empty() ? DataDir() / "scenarios" / "nominal.json" : options.scenario;
-  const Scenario scenario =
-      LoadScenarioFile(file, MakeLoadOptions(options.overrides, options.seed));
+  Scenario scenario = LoadScenarioFile(file, MakeLoadOptions(options.overrides, options.seed));
+  if (!options.model.empty()) scenario.dmp.model = options.model.lexically_normal().string();
 
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
@@ -199,7 +201,8 @@ int ValidateCommand(const std::vector<fs::path>& files, const std::vector<std::s
   int rc = kExitSuccess;
   for (const auto& file : files) {
     try {
-      LoadScenarioFile(file, MakeLoadOptions(overrides, std::nullopt));
+      const Scenario s = LoadScenarioFile(file, MakeLoadOptions(overrides, std::nullopt));
+      if (!s.dmp.model.empty()) LoadDmpModel(s.dmp.model);
       out << file.string() << ": ok\n";
     } catch (const ScenarioError& e) {
       out << e.what() << "\n";

@@ -29,10 +29,14 @@ struct RunOptions {
   std::vector<std::string> overrides;  // --set path=value
   std::optional<std::uint64_t> seed;
   bool progress = true;                // on stderr, only when it is a terminal
+  std::filesystem::path model;         // a saved model to reproduce (sets dmp.model)
 };
 
 /// Learns (from the scenario's demonstration files, or from demonstrations the pilot records
-/// now), reproduces, and writes the outputs in options.out_dir.
+/// now) or loads the model of dmp.model (options.model), checks it, reproduces, and writes the
+/// outputs in options.out_dir. Reproducing a saved model gives the same bytes as learning it
+/// again from the same demonstrations and scenario (but for scenario.resolved.json, which
+/// names the model, and timing.json).
 int RunCommand(const RunOptions& options, std::ostream& out);
 
 struct DemosOptions {

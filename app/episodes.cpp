@@ -4,10 +4,13 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "app/commands.hpp"
 #include "app/rendered_perception.hpp"
 #include "app/run_outputs.hpp"
 #include "core/rng.hpp"
 #include "scenarios/demonstration_io.hpp"
+#include "scenarios/dmp_io.hpp"
+#include "scenarios/scenario_io.hpp"
 #include "sim/simulation.hpp"
 
 namespace valvesim {
@@ -53,7 +56,27 @@ std::vector<DemoRecord> RecordDemonstrations(const Scenario& scenario, int count
   return records;
 }
 
-DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* source) {
+namespace {
+
+// The saved model, with the scenario's reproduction fields, as LearnDmp would have made it.
+DmpModel LoadModel(const Scenario& scenario, ModelSource* source) {
+  DmpModel model = LoadDmpModel(scenario.dmp.model);
+  DmpParams& p = model.params;
+  p.max_substep_s = scenario.dmp.max_substep_s;
+  p.phase = scenario.dmp.phase;
+  p.phase_stop_gain_per_m2 = scenario.dmp.phase_stop_gain_per_m2;
+  p.phase_stop_rotation_weight_m_per_rad = scenario.dmp.phase_stop_rotation_weight_m_per_rad;
+  if (const std::string problem = DmpModelProblem(model); !problem.empty()) {
+    throw ScenarioError(scenario.dmp.model,
+                        {{"", "cannot be reproduced with this scenario's dmp fields: " + problem}});
+  }
+  source->kind = model.demo_origin.empty() ? "model" : model.demo_origin;
+  source->demonstrations = static_cast<int>(model.demo_durations_s.size());
+  source->model_file = scenario.dmp.model;
+  return model;
+}
+
+DmpModel LearnModel(const Scenario& scenario, std::ostream& log, ModelSource* source) {
   std::vector<Demonstration> demos;
   if (!scenario.demonstrations.files.empty()) {
     source->kind = "files";
@@ -71,7 +94,23 @@ DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* s
   if (demos.empty()) {
     throw std::runtime_error("no demonstration to learn from: the pilot failed every one");
   }
-  return LearnDmp(demos, scenario.dmp);
+  DmpModel model = LearnDmp(demos, scenario.dmp);
+  model.demo_origin = source->kind;
+  return model;
+}
+
+}  // namespace
+
+DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* source) {
+  const bool saved = !scenario.dmp.model.empty();
+  DmpModel model = saved ? LoadModel(scenario, source) : LearnModel(scenario, log, source);
+  source->report = ReportOnDmp(model, 1.0 / scenario.sim.control_rate_hz);
+  if (const std::string problem = DmpReportProblem(model, source->report); !problem.empty()) {
+    throw UsageError(saved ? "the model " + scenario.dmp.model + " fails its checks: " + problem
+                           : "the DMP learned from the demonstrations fails its checks: " +
+                                 problem);
+  }
+  return model;
 }
 
 }  // namespace valvesim

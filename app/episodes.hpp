@@ -14,6 +14,7 @@
 
 #include "core/demonstration.hpp"
 #include "core/dmp.hpp"
+#include "core/dmp_report.hpp"
 #include "core/scenario.hpp"
 #include "sim/perception.hpp"
 #include "sim/run_observer.hpp"
@@ -44,13 +45,18 @@ std::vector<DemoRecord> RecordDemonstrations(const Scenario& scenario, int count
 
 /// Where the model of a run comes from.
 struct ModelSource {
-  std::string kind;                    // "files" or "pilot"
-  std::vector<DemoRecord> recorded;    // the pilot's, when kind == "pilot"
+  std::string kind;                    // where its demonstrations came from: "files", "pilot"
+  std::vector<DemoRecord> recorded;    // the pilot's, when they were recorded now
   int demonstrations = 0;
+  std::string model_file;              // dmp.model, when the model was loaded
+  DmpReport report;                    // its learning report (core/dmp_report.hpp)
 };
 
-/// The DMP to reproduce: learned from scenario.demonstrations.files, or from pilot_count
-/// demonstrations recorded now. Throws ScenarioError for unreadable demonstration files and
+/// The DMP to reproduce: the saved model of scenario.dmp.model (with the scenario's
+/// reproduction fields, core/dmp_model.hpp), or learned from scenario.demonstrations.files, or
+/// from pilot_count demonstrations recorded now. Either way it must pass its checks
+/// (DmpReportProblem, rolled out at the control rate). Throws ScenarioError for an unreadable
+/// or invalid model or demonstration file, UsageError for a model that fails its checks, and
 /// std::runtime_error when no recorded demonstration succeeded.
 DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* source);
 

@@ -5,6 +5,7 @@
 
 #include "app/commands.hpp"
 #include "app/learn_command.hpp"
+#include "app/rollout_command.hpp"
 #include "app/vision_commands.hpp"
 #include "scenarios/scenario_io.hpp"
 
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
                       "Override a field: json/pointer=value (repeatable), e.g. "
                       "--set vehicle/mass_kg=100 --set camera/mode=model");
   run_cmd->add_flag("!--no-progress", run.progress, "No progress line on stderr");
+  run_cmd->add_option("--model", run.model,
+                      "Reproduce this saved model (valvesim learn) instead of learning");
 
   DemosOptions demos;
   auto* demos_cmd = app.add_subcommand("demos", "Record demonstrations with the simulated pilot");
@@ -69,6 +72,8 @@ int main(int argc, char** argv) {
 
   LearnOptions learn_opts;
   auto* learn_cmd = AddLearnSubcommand(&app, &learn_opts);
+  RolloutOptions rollout_opts;
+  auto* rollout_cmd = AddRolloutSubcommand(&app, &rollout_opts);
 
   try {
     app.parse(argc, argv);
@@ -83,6 +88,7 @@ int main(int argc, char** argv) {
     if (*validate_cmd) return ValidateCommand(validate_files, validate_overrides, std::cout);
     if (*schema_cmd) return SchemaCommand(schema_out, std::cout);
     if (*learn_cmd) return LearnCommand(learn_opts, std::cout);
+    if (*rollout_cmd) return RolloutCommand(rollout_opts, std::cout);
     if (*template_cmd) return TemplateCommand(template_opts, std::cout);
     if (*render_cmd) return RenderCommand(render_opts, std::cout);
     if (*detect_cmd) return DetectCommand(detect_opts, std::cout);

@@ -10,6 +10,10 @@
 namespace valvesim {
 namespace {
 
+constexpr std::size_t kMaxBasis = 1000;     // as DmpParamIssues bounds params/num_basis
+constexpr std::size_t kMaxPoses = 100000;   // ... and params/num_samples
+constexpr std::size_t kMaxDemos = 100000;
+
 Json PoseJson(const Vec6& x) {
   Json a = Json::array();
   for (int i = 0; i < 6; ++i) a.push_back(x[i]);
@@ -139,11 +143,17 @@ class ModelReader {
     return ok;
   }
 
-  // An array whose elements `read(element, pointer, &out)` reads.
+  // An array of at most `max_size` elements, each read by `read(element, pointer, &out)`.
   template <class T, class F>
-  bool Array(const Json& j, const std::string& p, std::vector<T>* out, F read) {
+  bool Array(const Json& j, const std::string& p, std::vector<T>* out, F read,
+             std::size_t max_size) {
     if (!j.is_array()) {
       Error(p, "expected an array, got " + Describe(j));
+      return false;
+    }
+    if (j.size() > max_size) {
+      Error(p, "expected at most " + std::to_string(max_size) + " entries, got " +
+                   std::to_string(j.size()));
       return false;
     }
     std::vector<T> values(j.size());
@@ -201,11 +211,14 @@ bool ReadParams(const Json& doc, ModelReader* r, std::vector<LoadError>* errors,
 
 void ReadDemonstrations(const Json& j, ModelReader* r, DmpModel* m) {
   const std::string p = "/demonstrations";
-  if (!r->Object(j, p, {"count", "durations_s", "sources"})) return;
+  if (!r->Object(j, p, {"count", "origin", "durations_s", "sources"})) return;
+  if (j.contains("origin")) r->String(j.at("origin"), p + "/origin", &m->demo_origin);
   if (!j.contains("count") || !j.contains("durations_s") || !j.contains("sources")) return;
   const Json& count = j.at("count");
-  if (!count.is_number_integer() || count.get<std::int64_t>() < 0) {
-    r->Error(p + "/count", "expected an integer >= 0, got " + Describe(count));
+  if (!count.is_number_integer() || count.get<std::int64_t>() < 0 ||
+      count.get<std::int64_t>() > static_cast<std::int64_t>(kMaxDemos)) {
+    r->Error(p + "/count",
+             "expected an integer in [0, " + std::to_string(kMaxDemos) + "], got " + Describe(count));
     return;
   }
   auto number = [r](const Json& e, const std::string& q, double* v) { return r->Number(e, q, v); };
@@ -213,10 +226,10 @@ void ReadDemonstrations(const Json& j, ModelReader* r, DmpModel* m) {
     return r->String(e, q, v);
   };
   const auto n = static_cast<std::size_t>(count.get<std::int64_t>());
-  if (r->Array(j.at("durations_s"), p + "/durations_s", &m->demo_durations_s, number)) {
+  if (r->Array(j.at("durations_s"), p + "/durations_s", &m->demo_durations_s, number, kMaxDemos)) {
     r->Size(p + "/durations_s", m->demo_durations_s.size(), n, "demonstrations/count");
   }
-  if (r->Array(j.at("sources"), p + "/sources", &m->demo_sources, text)) {
+  if (r->Array(j.at("sources"), p + "/sources", &m->demo_sources, text, kMaxDemos)) {
     r->Size(p + "/sources", m->demo_sources.size(), n, "demonstrations/count");
   }
 }
@@ -242,19 +255,19 @@ void ReadBody(const Json& j, ModelReader* r, std::vector<LoadError>* errors, Dmp
   if (j.contains("kv") && r->Number(j["kv"], "/kv", &m->kv) && m->kv < 0.0) {
     r->Error("/kv", "expected a number >= 0, got " + Describe(j["kv"]));
   }
-  if (j.contains("centers_s") && r->Array(j["centers_s"], "/centers_s", &m->centers_s, number)) {
+  if (j.contains("centers_s") && r->Array(j["centers_s"], "/centers_s", &m->centers_s, number, kMaxBasis)) {
     size("/centers_s", m->centers_s.size());
   }
-  if (j.contains("attractors") && r->Array(j["attractors"], "/attractors", &m->attractors, pose)) {
+  if (j.contains("attractors") && r->Array(j["attractors"], "/attractors", &m->attractors, pose, kMaxBasis)) {
     size("/attractors", m->attractors.size());
   }
-  if (j.contains("stiffness") && r->Array(j["stiffness"], "/stiffness", &m->stiffness, matrix)) {
+  if (j.contains("stiffness") && r->Array(j["stiffness"], "/stiffness", &m->stiffness, matrix, kMaxBasis)) {
     size("/stiffness", m->stiffness.size());
   }
   if (j.contains("start")) r->Pose(j["start"], "/start", &m->start);
   if (j.contains("goal")) r->Pose(j["goal"], "/goal", &m->goal);
   if (j.contains("demonstrations")) ReadDemonstrations(j["demonstrations"], r, m);
-  if (j.contains("mean_pose") && r->Array(j["mean_pose"], "/mean_pose", &m->mean_pose, pose) &&
+  if (j.contains("mean_pose") && r->Array(j["mean_pose"], "/mean_pose", &m->mean_pose, pose, kMaxPoses) &&
       m->mean_pose.size() < 2) {
     r->Error("/mean_pose", "expected at least 2 poses, got " + std::to_string(m->mean_pose.size()));
   }
@@ -279,6 +292,7 @@ Json DmpModelToJson(const DmpModel& m, const std::string& comment) {
   j["start"] = PoseJson(m.start);
   j["goal"] = PoseJson(m.goal);
   j["demonstrations"] = {{"count", m.demo_durations_s.size()},
+                         {"origin", m.demo_origin},
                          {"durations_s", m.demo_durations_s},
                          {"sources", m.demo_sources}};
   j["mean_pose"] = PosesJson(m.mean_pose);
@@ -306,9 +320,14 @@ DmpModel DmpModelFromJson(const Json& j, const std::string& source) {
   }
   const Json version = j.value("version", Json());
   if (!version.is_number_integer() || version.get<std::int64_t>() != kDmpFormatVersion) {
+    const bool older = version.is_number_integer() && version.get<std::int64_t>() >= 1 &&
+                       version.get<std::int64_t>() < kDmpFormatVersion;
     throw ScenarioError(
         source, {{"/version", "expected " + std::to_string(kDmpFormatVersion) +
-                                  " (the version this build reads), got " + Describe(version)}});
+                                  " (the version this build reads), got " + Describe(version) +
+                                  (older ? " (a model of an older valvesim: learn it again with "
+                                           "valvesim learn)"
+                                         : "")}});
   }
   r.Object(j, "",
            {"format", "version", "params", "duration_s", "variance_s2", "kv", "centers_s",
@@ -321,11 +340,51 @@ DmpModel DmpModelFromJson(const Json& j, const std::string& source) {
   }
   ReadBody(j, &r, &errors, &m);
   if (errors.empty()) {
-    const std::string problem = DmpModelProblem(m);
-    if (!problem.empty()) errors.push_back({"", "unusable model: " + problem});
+    std::string field;
+    const std::string problem = DmpModelProblem(m, &field);
+    if (!problem.empty()) errors.push_back({"/" + field, "inconsistent model: " + problem});
   }
   if (!errors.empty()) throw ScenarioError(source, std::move(errors));
   return m;
+}
+
+Json DmpReportToJson(const DmpModel& model, const DmpReport& r) {
+  static const char* const kColumns[6] = {"x_VE_V_m",    "y_VE_V_m",     "z_VE_V_m",
+                                          "roll_VE_rad", "pitch_VE_rad", "yaw_VE_rad"};
+  Json fit = Json::object();
+  for (std::size_t a = 0; a < 6; ++a) fit[kColumns[a]] = r.fit_rms[a];
+  const std::string problem = DmpReportProblem(model, r);
+  Json j = Json::object();
+  j["format"] = "valvesim-dmp-report";
+  j["version"] = 1;
+  j["verdict"] = problem.empty() ? "ok" : problem;
+  j["duration_s"] = model.duration_s;
+  j["orientation"] = model.params.orientation;
+  j["stiffness"] = model.params.stiffness;
+  j["dt_s"] = r.dt_s;
+  j["size_m"] = r.size_m;
+  j["size_deg"] = r.size_deg;
+  j["fit_rms"] = std::move(fit);
+  j["fit_rms_m"] = r.fit_rms_m;
+  j["fit_max_m"] = r.fit_max_m;
+  j["fit_rms_deg"] = r.fit_rms_deg;
+  j["fit_max_deg"] = r.fit_max_deg;
+  j["end_error_m"] = r.end_error_m;
+  j["end_error_deg"] = r.end_error_deg;
+  j["end_speed_m_s"] = r.end_speed_m_s;
+  j["condition_number"] = r.condition_number;
+  j["max_attractor_distance_m"] = r.max_attractor_distance_m;
+  j["max_attractor_distance_deg"] = r.max_attractor_distance_deg;
+  j["rollout_duration_s"] = 2.0 * model.duration_s;
+  j["post_end_deviation_m"] = r.post_end_deviation_m;
+  j["post_end_deviation_deg"] = r.post_end_deviation_deg;
+  j["post_end_worst_t_s"] = r.post_end_worst_t_s;
+  return j;
+}
+
+std::filesystem::path DmpReportPath(const std::filesystem::path& model_file) {
+  std::filesystem::path p = model_file;
+  return p.replace_extension(".report.json");
 }
 
 void SaveDmpModel(const std::filesystem::path& file, const DmpModel& model,
