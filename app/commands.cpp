@@ -72,11 +72,10 @@ fs::path DataDir() {
 
 namespace {
 
-// Writes the model (learned or loaded), its report, and the pilot's demonstrations recorded
-// now beside the results.
+// Writes the model (learned or loaded) and the pilot's demonstrations recorded now beside the
+// results.
 void WriteModelOutputs(const fs::path& dir, const DmpModel& model, const ModelSource& source) {
   SaveDmpModel(dir / "model.json", model, "the model valvesim run reproduced");
-  WriteFileAtomic(dir / "model.report.json", DmpReportToJson(model, source.report).dump(2) + "\n");
   if (source.recorded.empty()) return;
   fs::create_directories(dir / "demos");
   for (std::size_t k = 0; k < source.recorded.size(); ++k) {

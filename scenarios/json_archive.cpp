@@ -136,7 +136,7 @@ void JsonReader::ReadValue(const Json& j, const std::string& p, std::string* v,
     Error(p, "expected one of " + options + ", got " + Describe(j));
     return;
   }
-  if (info.is_path) {
+  if (info.is_path && !s.empty()) {  // an empty path names no file
     std::filesystem::path path(s);
     if (path.is_relative()) path = base_dir_ / path;
     path = path.lexically_normal();

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "dmp_synthetic_demos.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "test_support.hpp"
@@ -83,7 +85,7 @@ TEST_F(DmpIoTest, SaveLoadReproducesBitForBit) {
 
 TEST_F(DmpIoTest, TextIsVersionedAndReadable) {
   const std::string text = DmpModelText(Model(), "hello");
-  EXPECT_EQ(text.rfind("{\n  \"format\": \"valvesim-dmp\",\n  \"version\": 1,\n  \"comment\": "
+  EXPECT_EQ(text.rfind("{\n  \"format\": \"valvesim-dmp\",\n  \"version\": 2,\n  \"comment\": "
                        "\"hello\",\n  \"params\": {\n    \"num_basis\": 30,",
                        0),
             0u)
@@ -102,8 +104,12 @@ TEST_F(DmpIoTest, WrongFormatOrVersionIsSaidFirst) {
                             ": /format: expected \"valvesim-dmp\" (a valvesim DMP model), got "
                             "the string \"valvesim-scenario\"");
   j = DmpModelToJson(Model());
-  j["version"] = 2;
-  EXPECT_EQ(ErrorOf(j), File() + ": /version: expected 1 (the version this build reads), got 2");
+  j["version"] = 3;
+  EXPECT_EQ(ErrorOf(j), File() + ": /version: expected 2 (the version this build reads), got 3");
+  j["version"] = 1;
+  EXPECT_EQ(ErrorOf(j), File() +
+                            ": /version: expected 2 (the version this build reads), got 1 (a "
+                            "model of an older valvesim: learn it again with valvesim learn)");
   j.erase("format");
   EXPECT_THAT(ErrorOf(j), HasSubstr("/format: expected \"valvesim-dmp\" (a valvesim DMP model), "
                                     "got no format key"));
@@ -144,9 +150,59 @@ TEST_F(DmpIoTest, InconsistentModelsAreRejectedWithTheirPointer) {
                                              "(demonstrations/count), got 5"));
   j = DmpModelToJson(Model());
   j["centers_s"][3] = j["centers_s"][2];
-  EXPECT_EQ(ErrorOf(j), File() +
-                            ": unusable model: centers_s must be finite and increasing "
-                            "(entry 3)");
+  EXPECT_THAT(ErrorOf(j), HasSubstr(File() + ": /centers_s/3: inconsistent model: centers_s must "
+                                             "be i duration_s / (K - 1): entry 3 is "));
+  j = DmpModelToJson(Model());
+  j["variance_s2"] = 0.8 * j["duration_s"].get<double>() / 30;  // the old definition
+  EXPECT_THAT(ErrorOf(j), HasSubstr(File() + ": /variance_s2: inconsistent model: variance_s2 "
+                                             "must be (basis_width duration_s / (K - 1))^2"));
+  j = DmpModelToJson(Model());
+  Json stiff = j["stiffness"][5];
+  for (auto& row : stiff) {
+    for (auto& v : row) v = v.get<double>() * 3.0;
+  }
+  j["stiffness"][5] = stiff;  // still positive definite, but stiffer than kp_max
+  EXPECT_THAT(ErrorOf(j), HasSubstr(File() + ": /stiffness/5: inconsistent model: stiffness 5 "
+                                             "has eigenvalues in ["));
+  j = DmpModelToJson(Model());
+  j["mean_pose"].erase(0);
+  EXPECT_EQ(ErrorOf(j), File() + ": /mean_pose: inconsistent model: needs params/num_samples "
+                                 "(500) mean poses, got 499");
+}
+
+// Counts are bounded before anything is read, so a hostile file cannot ask for huge arrays.
+TEST_F(DmpIoTest, CountsAreBounded) {
+  Json j = DmpModelToJson(Model());
+  j["centers_s"] = Json::array();
+  for (int i = 0; i < 1001; ++i) j["centers_s"].push_back(i);
+  j["demonstrations"]["count"] = 1000000;
+  j["params"]["num_basis"] = 5000;
+  const std::string e = ErrorOf(j);
+  EXPECT_THAT(e, HasSubstr(File() + ": /centers_s: expected at most 1000 entries, got 1001"));
+  EXPECT_THAT(e, HasSubstr(File() + ": /demonstrations/count: expected an integer in [0, "
+                                    "100000], got 1000000"));
+  EXPECT_THAT(e, HasSubstr(File() + ": /params/num_basis: expected "));
+  j = DmpModelToJson(Model());
+  j["attractors"][4][2] = std::numeric_limits<double>::infinity();  // written as null
+  EXPECT_THAT(ErrorOf(j), HasSubstr(File() + ": /attractors/4/2: expected a finite number, got "
+                                             "null"));
+  j = DmpModelToJson(Model());
+  j["demonstrations"]["origin"] = 3;
+  EXPECT_THAT(ErrorOf(j), HasSubstr(File() + ": /demonstrations/origin: expected a string, got"));
+}
+
+// The report written beside a model: every number, and the verdict.
+TEST_F(DmpIoTest, ReportJsonCarriesEveryNumber) {
+  const DmpReport r = ReportOnDmp(Model(), 0.05);
+  const Json j = DmpReportToJson(Model(), r);
+  EXPECT_EQ(j["format"], "valvesim-dmp-report");
+  EXPECT_EQ(j["verdict"], "ok");
+  EXPECT_EQ(j["fit_rms"]["yaw_VE_rad"].get<double>(), r.fit_rms[5]);
+  EXPECT_EQ(j["condition_number"].get<double>(), r.condition_number);
+  EXPECT_EQ(j["post_end_deviation_m"].get<double>(), r.post_end_deviation_m);
+  EXPECT_EQ(j["rollout_duration_s"].get<double>(), 2.0 * Model().duration_s);
+  EXPECT_EQ(DmpReportPath("out/m.json"), std::filesystem::path("out/m.report.json"));
+  EXPECT_EQ(DmpReportPath("model"), std::filesystem::path("model.report.json"));
 }
 
 TEST_F(DmpIoTest, SyntaxErrorsAndMissingFilesNameTheFile) {
