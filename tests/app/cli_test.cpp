@@ -35,11 +35,34 @@ TEST(Cli, HelpAndVersion) {
   const Result v = Cli("--version");
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_THAT(v.output, HasSubstr("valvesim "));
-  for (const char* sub : {"run", "validate", "schema", "demos", "learn", "template", "render", "detect"}) {
+  for (const char* sub : {"run", "validate", "schema", "demos", "learn", "rollout", "template",
+                          "render", "detect"}) {
     const Result h = Cli(std::string(sub) + " --help");
     EXPECT_EQ(h.exit_code, 0) << sub;
     EXPECT_THAT(h.output, HasSubstr("Usage")) << sub;
   }
+}
+
+// learn refuses an ill-conditioned fit with exit 2 and the cause; the shipped
+// demonstrations learn, and their model rolls out.
+TEST(Cli, LearnRefusesAnIllConditionedFitAndRollsOutAGoodOne) {
+  TempDir dir;
+  const std::string demos = (testing::SourceDir() / "scenarios" / "demos" / "demo_00.csv").string() +
+                            " " +
+                            (testing::SourceDir() / "scenarios" / "demos" / "demo_01.csv").string();
+  const auto model = dir / "model.json";
+  Result r = Cli("learn " + demos + " -o " + model.string() + " --set dmp/basis_width=3");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("valvesim: learn: refusing the model, nothing written: the "
+                                  "Gaussian basis is ill-conditioned"));
+  EXPECT_FALSE(std::filesystem::exists(model));
+  r = Cli("learn " + demos + " -o " + model.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  r = Cli("rollout " + model.string() + " -o " + (dir / "r.csv").string() + " --from 1,2");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = Cli("rollout " + model.string() + " -o " + (dir / "r.csv").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "r.csv"));
 }
 
 TEST(Cli, UnknownSubcommandOrOptionIsBadInput) {
