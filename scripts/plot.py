@@ -6,6 +6,11 @@
       learned from (dashed), as in the paper's Figs. 9-12 and 14: the 3-D path, and x, y, z,
       roll, pitch, yaw against time. Demonstrations come from the run's resolved scenario
       (demonstrations.files) or, when the pilot recorded them, RUN_DIR/demos/.
+  plot.py rollout ROLLOUT_CSV --model MODEL_JSON [--demos CSV...] [-o FILE]
+      An offline reproduction (valvesim rollout) against the demonstrations its model learned
+      from (dashed; the model's demonstrations.sources, or --demos) and their mean (black),
+      each time-normalised to the model's duration T (the dotted line): the path, and x, y, z,
+      roll, pitch, yaw against time, so the behaviour after T shows.
   plot.py sweep SWEEP_DIR --x KEY [--y success] [-o FILE]
       A metric (default: the success rate) against a swept parameter, from summary.csv
       (scripts/sweep.py aggregate), with one point per grid value.
@@ -79,6 +84,59 @@ def plot_trajectory(args):
     print(out)
 
 
+def rollout_demos(model, paths):
+    """The demonstrations to draw: the given files, else the model's sources that exist."""
+    if not paths:
+        paths = [p for p in model["demonstrations"]["sources"] if os.path.isfile(p)]
+    demos = []
+    for p in paths:
+        d = read_csv(p)
+        t0, t1 = d["t_s"][0], d["t_s"][-1]
+        # Time-normalised to the model's duration, as learning does.
+        d["t_s"] = [(t - t0) / (t1 - t0) * model["duration_s"] for t in d["t_s"]]
+        demos.append(d)
+    return demos
+
+
+def plot_rollout(args):
+    with open(args.model) as f:
+        model = json.load(f)
+    if model.get("format") != "valvesim-dmp":
+        raise SystemExit(f"{args.model}: not a valvesim DMP model (format {model.get('format')!r})")
+    run = read_csv(args.rollout)
+    demos = rollout_demos(model, args.demos)
+    T = model["duration_s"]
+    mean = model["mean_pose"]
+    t_mean = [T * k / (len(mean) - 1) for k in range(len(mean))]
+    fig = plt.figure(figsize=(12, 7))
+    ax3 = fig.add_subplot(1, 4, (1, 3), projection="3d")
+    for d in demos:
+        ax3.plot(d["x_VE_V_m"], d["y_VE_V_m"], d["z_VE_V_m"], "--", color="0.6", lw=0.8)
+    ax3.plot([p[0] for p in mean], [p[1] for p in mean], [p[2] for p in mean], "k--", lw=1.0,
+             label="demonstrations' mean")
+    ax3.plot(run["x_VE_V_m"], run["y_VE_V_m"], run["z_VE_V_m"], "b-", lw=1.6, label="rollout")
+    goal = model["goal"]
+    ax3.scatter([goal[0]], [goal[1]], [goal[2]], c="g", s=30, label="goal")
+    ax3.set_xlabel("x_V [m]")
+    ax3.set_ylabel("y_V [m]")
+    ax3.set_zlabel("z_V [m]")
+    ax3.legend(loc="upper left")
+    ax3.set_title(f"rollout of {os.path.basename(args.model)} (T = {T:.2f} s)")
+    for k, name in enumerate(AXES):
+        ax = fig.add_subplot(6, 4, 4 * k + 4)
+        for d in demos:
+            ax.plot(d["t_s"], d[name], "--", color="0.6", lw=0.6)
+        ax.plot(t_mean, [p[k] for p in mean], "k--", lw=0.8)
+        ax.plot(run["t_s"], run[name], "b-", lw=1.2)
+        ax.axvline(T, color="k", ls=":", lw=0.8)
+        ax.set_ylabel(name.replace("_VE", "").replace("_V", ""), fontsize=7)
+        ax.tick_params(labelsize=6)
+    fig.tight_layout()
+    out = args.out or os.path.splitext(args.rollout)[0] + ".png"
+    fig.savefig(out, dpi=120)
+    print(out)
+
+
 def plot_sweep(args):
     with open(os.path.join(args.sweep_dir, "summary.csv")) as f:
         rows = [r for r in csv.DictReader(f) if r["finished"] == "True"]
@@ -115,13 +173,18 @@ def main(argv):
     t = sub.add_parser("trajectory")
     t.add_argument("run_dir")
     t.add_argument("-o", "--out")
+    r = sub.add_parser("rollout")
+    r.add_argument("rollout")
+    r.add_argument("--model", required=True)
+    r.add_argument("--demos", nargs="*", default=[])
+    r.add_argument("-o", "--out")
     s = sub.add_parser("sweep")
     s.add_argument("sweep_dir")
     s.add_argument("--x", required=True)
     s.add_argument("--y", default="success")
     s.add_argument("-o", "--out")
     args = p.parse_args(argv)
-    (plot_trajectory if args.command == "trajectory" else plot_sweep)(args)
+    {"trajectory": plot_trajectory, "rollout": plot_rollout, "sweep": plot_sweep}[args.command](args)
     return 0
 
 

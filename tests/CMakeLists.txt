@@ -48,3 +48,9 @@ add_test(NAME scripts.sweep_run_parallel_equals_sequential
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_run_test.py
                  $<TARGET_FILE:valvesim>)
 set_tests_properties(scripts.sweep_run_parallel_equals_sequential PROPERTIES LABELS scripts)
+
+# plot.py rollout draws a rollout against its demonstrations (drives the real executable).
+add_test(NAME scripts.plot_rollout
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_rollout_test.py
+                 $<TARGET_FILE:valvesim>)
+set_tests_properties(scripts.plot_rollout PROPERTIES LABELS scripts)
