@@ -20,8 +20,8 @@ std::uint64_t DemoSeed(std::uint64_t seed, int k) {
 }
 
 std::unique_ptr<Perception> MakePerception(const Scenario& scenario,
-                                           const std::filesystem::path& frames_dir,
-                                           int save_every, WallClock* clock) {
+                                           const std::filesystem::path& frames_dir, int save_every,
+                                           WallClock* clock) {
   if (scenario.camera.mode != "render") return nullptr;
   auto perception = std::make_unique<RenderedPerception>(scenario, frames_dir, save_every);
   if (clock) perception->MeasureWith(clock);
@@ -80,7 +80,8 @@ DmpModel LearnModel(const Scenario& scenario, std::ostream& log, ModelSource* so
   std::vector<Demonstration> demos;
   if (!scenario.demonstrations.files.empty()) {
     source->kind = "files";
-    for (const auto& file : scenario.demonstrations.files) demos.push_back(ReadDemonstrationCsv(file));
+    for (const auto& file : scenario.demonstrations.files)
+      demos.push_back(ReadDemonstrationCsv(file));
   } else {
     source->kind = "pilot";
     log << "valvesim: recording " << scenario.demonstrations.pilot_count
@@ -106,9 +107,9 @@ DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* s
   DmpModel model = saved ? LoadModel(scenario, source) : LearnModel(scenario, log, source);
   source->report = ReportOnDmp(model, 1.0 / scenario.sim.control_rate_hz);
   if (const std::string problem = DmpReportProblem(model, source->report); !problem.empty()) {
-    throw UsageError(saved ? "the model " + scenario.dmp.model + " fails its checks: " + problem
-                           : "the DMP learned from the demonstrations fails its checks: " +
-                                 problem);
+    throw UsageError(saved
+                         ? "the model " + scenario.dmp.model + " fails its checks: " + problem
+                         : "the DMP learned from the demonstrations fails its checks: " + problem);
   }
   return model;
 }

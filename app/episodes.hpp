@@ -30,8 +30,8 @@ std::uint64_t DemoSeed(std::uint64_t seed, int k);
 /// (the simulation then builds the noise model for "model", or has no camera for "off").
 /// Frames are saved in frames_dir every save_every frames (0: never).
 std::unique_ptr<Perception> MakePerception(const Scenario& scenario,
-                                           const std::filesystem::path& frames_dir,
-                                           int save_every, WallClock* clock);
+                                           const std::filesystem::path& frames_dir, int save_every,
+                                           WallClock* clock);
 
 struct DemoRecord {
   Demonstration demonstration;  // the recorded X_VE (estimated) during the pilot's reach
@@ -45,11 +45,11 @@ std::vector<DemoRecord> RecordDemonstrations(const Scenario& scenario, int count
 
 /// Where the model of a run comes from.
 struct ModelSource {
-  std::string kind;                    // where its demonstrations came from: "files", "pilot"
-  std::vector<DemoRecord> recorded;    // the pilot's, when they were recorded now
+  std::string kind;                  // where its demonstrations came from: "files", "pilot"
+  std::vector<DemoRecord> recorded;  // the pilot's, when they were recorded now
   int demonstrations = 0;
-  std::string model_file;              // dmp.model, when the model was loaded
-  DmpReport report;                    // its learning report (core/dmp_report.hpp)
+  std::string model_file;  // dmp.model, when the model was loaded
+  DmpReport report;        // its learning report (core/dmp_report.hpp)
 };
 
 /// The DMP to reproduce: the saved model of scenario.dmp.model (with the scenario's

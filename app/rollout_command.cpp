@@ -23,7 +23,8 @@ constexpr double kMaxSamples = 1e7;
 Vec6 ParsePose(const std::string& text) {
   const std::string expected =
       "rollout: --from expects 6 numbers x,y,z,roll,pitch,yaw (m, rad) separated by commas, "
-      "got \"" + text + "\"";
+      "got \"" +
+      text + "\"";
   Vec6 x;
   std::size_t begin = 0;
   for (int i = 0; i < 6; ++i) {
@@ -57,8 +58,9 @@ void CheckOptions(const RolloutOptions& o, double duration_s) {
                      " s), got " + std::to_string(duration_s));
   }
   if (duration_s / o.dt_s > kMaxSamples) {
-    throw UsageError("rollout: --duration / --dt asks for more than 10^7 samples; use a larger "
-                     "--dt");
+    throw UsageError(
+        "rollout: --duration / --dt asks for more than 10^7 samples; use a larger "
+        "--dt");
   }
   const fs::path folder = o.out_file.parent_path();
   if (!folder.empty() && !fs::is_directory(folder)) {
@@ -105,8 +107,8 @@ int RolloutCommand(const RolloutOptions& o, std::ostream& out) {
   PrintDmpReport(model, report, out);
   const std::string problem = DmpReportProblem(model, report);
   out << "  checks            " << (problem.empty() ? "ok" : problem) << "\n"
-      << "  this rollout      " << r.t_s.size() << " samples over " << r.t_s.back()
-      << " s, ends " << (r.x.back().head<3>() - model.goal.head<3>()).norm() << " m and "
+      << "  this rollout      " << r.t_s.size() << " samples over " << r.t_s.back() << " s, ends "
+      << (r.x.back().head<3>() - model.goal.head<3>()).norm() << " m and "
       << OrientationErrorDeg(r.x.back(), model.goal) << " deg from the goal; after T at most "
       << worst_m << " m from it\n";
   WriteDemonstrationCsv(o.out_file, d);

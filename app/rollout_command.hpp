@@ -16,11 +16,11 @@
 namespace valvesim {
 
 struct RolloutOptions {
-  std::filesystem::path model_file;      // required
-  std::filesystem::path out_file;        // required
-  std::string from;                      // "x,y,z,roll,pitch,yaw" (m, rad); empty: model start
-  std::optional<double> duration_s;      // default: 2 T
-  double dt_s = 0.05;                    // sample period, s
+  std::filesystem::path model_file;  // required
+  std::filesystem::path out_file;    // required
+  std::string from;                  // "x,y,z,roll,pitch,yaw" (m, rad); empty: model start
+  std::optional<double> duration_s;  // default: 2 T
+  double dt_s = 0.05;                // sample period, s
 };
 
 /// Registers the `rollout` subcommand on `app`, filling `options`; returns the subcommand.

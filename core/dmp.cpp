@@ -122,8 +122,8 @@ void DmpReproducer::Reset(const Vec6& x0, const Vec6& xd0) {
   out_ = DmpStep{};
   z_ = ToCoordinates(x0, z_start_);
   out_.x.head<3>() = x0.head<3>();
-  out_.x.tail<3>() = quaternion_ ? UnwrapRpyNear(x0.tail<3>(), model_.start.tail<3>())
-                                 : Vec3(z_.tail<3>());
+  out_.x.tail<3>() =
+      quaternion_ ? UnwrapRpyNear(x0.tail<3>(), model_.start.tail<3>()) : Vec3(z_.tail<3>());
   SetState(x0, xd0);
 }
 
@@ -200,8 +200,7 @@ void DmpReproducer::UpdateOutput() {
   } else {
     out_.x.tail<3>() = z_.tail<3>();
     out_.xd.tail<3>() = zd_.tail<3>();
-    out_.w_VE_V_rad_s =
-        dmp_internal::RpyRateToAngularVelocity(Vec3(z_.tail<3>())) * zd_.tail<3>();
+    out_.w_VE_V_rad_s = dmp_internal::RpyRateToAngularVelocity(Vec3(z_.tail<3>())) * zd_.tail<3>();
   }
   out_.s = std::exp(-model_.params.alpha * out_.tau_s);
   out_.finished = out_.tau_s >= model_.duration_s * (1.0 - 1e-12);

@@ -17,8 +17,9 @@
 //   acceleration       zdd = sum_i h_i(tau) [K_i^P (mu_i - z) - kv zd]              (paper Eq. 1)
 // (i = 0 .. K-1.) So for tau >= T the reproduction is the damped spring
 // zdd = K_last^P (mu_last - z) - kv zd, with mu_last the goal (pin_goal): it converges to the
-// goal with the end stiffness, whatever the other attractors. The width scales with the spacing, so the basis' conditioning does not
-// depend on T (condition number ~8 at the default 0.7, ~1e12 at 2.7).
+// goal with the end stiffness, whatever the other attractors. The width scales with the spacing, so
+// the basis' conditioning does not depend on T (condition number ~8 at the default 0.7, ~1e12
+// at 2.7).
 //
 // Learning (LearnDmp), in order:
 //  1. Each demonstration is unwrapped (UnwrapDemonstration), shifted by whole turns so that it
@@ -161,11 +162,11 @@ class DmpReproducer {
   DmpModel model_;
   bool quaternion_ = false;
   bool stopping_ = false;
-  Mat3 R_goal_ = Mat3::Identity();        // quaternion mode: the chart's origin
-  Vec6 z_start_ = Vec6::Zero();           // the model's start in learning coordinates
-  mutable std::vector<double> h_;         // weights scratch, size K
-  Vec6 z_ = Vec6::Zero();                 // state in learning coordinates
-  Vec6 zd_ = Vec6::Zero();                // its derivative
+  Mat3 R_goal_ = Mat3::Identity();  // quaternion mode: the chart's origin
+  Vec6 z_start_ = Vec6::Zero();     // the model's start in learning coordinates
+  mutable std::vector<double> h_;   // weights scratch, size K
+  Vec6 z_ = Vec6::Zero();           // state in learning coordinates
+  Vec6 zd_ = Vec6::Zero();          // its derivative
   DmpStep out_;
 };
 

@@ -22,9 +22,9 @@ struct Data {
   double T = 0.0;
   double dt = 0.0;
   std::vector<Traj> x, xd, xdd;
-  Traj mean_pose;                  // p and rpy, mean over the demonstrations (unsmoothed)
+  Traj mean_pose;                   // p and rpy, mean over the demonstrations (unsmoothed)
   Vec6 goal_coords = Vec6::Zero();  // the mean end pose in learning coordinates
-  Vec3 goal_rpy = Vec3::Zero();    // the goal orientation (quaternion mode: R_goal's rpy)
+  Vec3 goal_rpy = Vec3::Zero();     // the goal orientation (quaternion mode: R_goal's rpy)
 };
 
 void CheckInputs(const std::vector<Demonstration>& demos, const DmpParams& params) {

@@ -44,7 +44,9 @@ struct DmpParams {
   template <class A>
   void Serialize(A* a) {
     a->Visit("num_basis", &num_basis,
-             {.doc = "number K of Gaussians equally spaced in phase time (>= 2)", .min = 0, .max = 1000});
+             {.doc = "number K of Gaussians equally spaced in phase time (>= 2)",
+              .min = 0,
+              .max = 1000});
     a->Visit("kp", &kp,
              {.doc = "stiffness of the learning targets and of stiffness \"scalar\", 1/s^2",
               .min = 0.0,

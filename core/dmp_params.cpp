@@ -59,8 +59,8 @@ void CheckModel(const DmpParams& p, IssueList* c) {
              "regularization > 0", Num(p.regularization),
              " with stiffness \"learned\" (a residual covariance can be singular)");
   c->Require(std::isfinite(p.alpha) && p.alpha > 0.0, "alpha", "alpha > 0", Num(p.alpha));
-  c->Require(std::isfinite(p.basis_width) && p.basis_width > 0.0, "basis_width",
-             "basis_width > 0", Num(p.basis_width));
+  c->Require(std::isfinite(p.basis_width) && p.basis_width > 0.0, "basis_width", "basis_width > 0",
+             Num(p.basis_width));
   c->Require(Finite(p.ridge, 0.0), "ridge", "ridge >= 0", Num(p.ridge));
   c->Require(OneOf(p.orientation, {"rpy", "quaternion"}), "orientation",
              "orientation in {rpy, quaternion}", Quoted(p.orientation));
@@ -177,9 +177,9 @@ Problem StiffnessProblem(const DmpModel& m, std::size_t i) {
   const double lo = p.stiffness == "learned" ? p.kp_min : p.kp;
   const double hi = p.stiffness == "learned" ? p.kp_max : p.kp;
   if (ev.minCoeff() < lo * (1.0 - 1e-9) || ev.maxCoeff() > hi * (1.0 + 1e-9)) {
-    return {field, name + " has eigenvalues in [" + Num(ev.minCoeff()) + ", " +
-                       Num(ev.maxCoeff()) + "], outside [" + Num(lo) + ", " + Num(hi) +
-                       "] (params/stiffness " + Quoted(p.stiffness) + ")"};
+    return {field, name + " has eigenvalues in [" + Num(ev.minCoeff()) + ", " + Num(ev.maxCoeff()) +
+                       "], outside [" + Num(lo) + ", " + Num(hi) + "] (params/stiffness " +
+                       Quoted(p.stiffness) + ")"};
   }
   return {};
 }
@@ -206,7 +206,8 @@ Problem ModelProblem(const DmpModel& m) {
   if (Problem p = DerivedProblem(m)) return p;
   for (std::size_t i = 0; i < K; ++i) {
     if (!m.attractors[i].allFinite()) {
-      return {"attractors/" + std::to_string(i), "attractor " + std::to_string(i) + " is not finite"};
+      return {"attractors/" + std::to_string(i),
+              "attractor " + std::to_string(i) + " is not finite"};
     }
     if (Problem p = StiffnessProblem(m, i)) return p;
   }

@@ -134,8 +134,8 @@ std::string DmpReportProblem(const DmpModel& model, const DmpReport& r) {
   if (!(r.condition_number <= p.max_condition_number)) {
     return "the Gaussian basis is ill-conditioned: condition number " + Num(r.condition_number) +
            " > dmp.max_condition_number (" + Num(p.max_condition_number) +
-           "); the Gaussians overlap too much: lower dmp.basis_width (now " +
-           Num(p.basis_width) + " centre spacings; 0.7 is the default) or dmp.num_basis (now " +
+           "); the Gaussians overlap too much: lower dmp.basis_width (now " + Num(p.basis_width) +
+           " centre spacings; 0.7 is the default) or dmp.num_basis (now " +
            std::to_string(p.num_basis) + ")";
   }
   const double allowed_m = p.post_end_tolerance * r.size_m + 1e-6;
@@ -144,17 +144,17 @@ std::string DmpReportProblem(const DmpModel& model, const DmpReport& r) {
   const bool orientation_ok = r.post_end_deviation_deg <= allowed_deg;
   if (position_ok && orientation_ok) return "";
   std::string what =
-      position_ok ? Num(r.post_end_deviation_deg) + " deg (allowed " + Num(allowed_deg) + " deg)"
-                  : Num(r.post_end_deviation_m) + " m at t = " + Num(r.post_end_worst_t_s) +
-                        " s (allowed " + Num(allowed_m) + " m, " +
-                        Num(100.0 * p.post_end_tolerance) + "% of the movement's " +
-                        Num(r.size_m) + " m)";
+      position_ok
+          ? Num(r.post_end_deviation_deg) + " deg (allowed " + Num(allowed_deg) + " deg)"
+          : Num(r.post_end_deviation_m) + " m at t = " + Num(r.post_end_worst_t_s) +
+                " s (allowed " + Num(allowed_m) + " m, " + Num(100.0 * p.post_end_tolerance) +
+                "% of the movement's " + Num(r.size_m) + " m)";
   std::string cause;
   if (r.end_speed_m_s * model.duration_s > 0.05 * std::max(r.size_m, 1e-9)) {
     cause = "it arrives at the end still moving (" + Num(r.end_speed_m_s) +
             " m/s): the demonstrations do not end at rest; trim them to end at rest, or damp "
-            "the end with dmp.kv_mode \"critical\" or a larger dmp.kv (now " + Num(model.kv) +
-            " 1/s)";
+            "the end with dmp.kv_mode \"critical\" or a larger dmp.kv (now " +
+            Num(model.kv) + " 1/s)";
   } else {
     cause = "it is " + Num(r.end_error_m) + " m and " + Num(r.end_error_deg) +
             " deg from the goal at T; raise dmp.num_basis (now " + std::to_string(p.num_basis) +

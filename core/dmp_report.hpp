@@ -16,22 +16,22 @@
 namespace valvesim {
 
 struct DmpReport {
-  double dt_s = 0.0;        // rollout step (the control period), s
-  double size_m = 0.0;      // the movement's size (file comment), m
-  double size_deg = 0.0;    // the movement's orientation extent, deg
+  double dt_s = 0.0;      // rollout step (the control period), s
+  double size_m = 0.0;    // the movement's size (file comment), m
+  double size_deg = 0.0;  // the movement's orientation extent, deg
   // Fit: the rollout from the mean start at rest, plain time, over [0, T], against the mean
   // demonstration at the same phase time.
-  std::array<double, 6> fit_rms{};   // per pose coordinate: x, y, z (m), roll, pitch, yaw (rad)
-  double fit_rms_m = 0.0;            // RMS position distance, m (RmsToDemoMean)
-  double fit_max_m = 0.0;            // largest position distance, m
-  double fit_rms_deg = 0.0;          // RMS geodesic orientation error, deg
-  double fit_max_deg = 0.0;          // largest geodesic orientation error, deg
-  double end_error_m = 0.0;          // |p(T) - p_goal|, m
-  double end_error_deg = 0.0;        // angle between R(T) and R_goal, deg
-  double end_speed_m_s = 0.0;        // |v(T)|, m/s
+  std::array<double, 6> fit_rms{};  // per pose coordinate: x, y, z (m), roll, pitch, yaw (rad)
+  double fit_rms_m = 0.0;           // RMS position distance, m (RmsToDemoMean)
+  double fit_max_m = 0.0;           // largest position distance, m
+  double fit_rms_deg = 0.0;         // RMS geodesic orientation error, deg
+  double fit_max_deg = 0.0;         // largest geodesic orientation error, deg
+  double end_error_m = 0.0;         // |p(T) - p_goal|, m
+  double end_error_deg = 0.0;       // angle between R(T) and R_goal, deg
+  double end_speed_m_s = 0.0;       // |v(T)|, m/s
   // Basis and attractors.
-  double condition_number = 0.0;     // 2-norm condition number of the basis matrix on the
-                                     // learning grid (its free columns with pin_goal)
+  double condition_number = 0.0;            // 2-norm condition number of the basis matrix on the
+                                            // learning grid (its free columns with pin_goal)
   double max_attractor_distance_m = 0.0;    // max_i |p(mu_i) - p_goal|, m
   double max_attractor_distance_deg = 0.0;  // max_i of the attractor's orientation distance to
                                             // the goal in learning coordinates, deg

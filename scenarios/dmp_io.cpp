@@ -10,8 +10,8 @@
 namespace valvesim {
 namespace {
 
-constexpr std::size_t kMaxBasis = 1000;     // as DmpParamIssues bounds params/num_basis
-constexpr std::size_t kMaxPoses = 100000;   // ... and params/num_samples
+constexpr std::size_t kMaxBasis = 1000;    // as DmpParamIssues bounds params/num_basis
+constexpr std::size_t kMaxPoses = 100000;  // ... and params/num_samples
 constexpr std::size_t kMaxDemos = 100000;
 
 Json PoseJson(const Vec6& x) {
@@ -217,8 +217,8 @@ void ReadDemonstrations(const Json& j, ModelReader* r, DmpModel* m) {
   const Json& count = j.at("count");
   if (!count.is_number_integer() || count.get<std::int64_t>() < 0 ||
       count.get<std::int64_t>() > static_cast<std::int64_t>(kMaxDemos)) {
-    r->Error(p + "/count",
-             "expected an integer in [0, " + std::to_string(kMaxDemos) + "], got " + Describe(count));
+    r->Error(p + "/count", "expected an integer in [0, " + std::to_string(kMaxDemos) + "], got " +
+                               Describe(count));
     return;
   }
   auto number = [r](const Json& e, const std::string& q, double* v) { return r->Number(e, q, v); };
@@ -255,19 +255,23 @@ void ReadBody(const Json& j, ModelReader* r, std::vector<LoadError>* errors, Dmp
   if (j.contains("kv") && r->Number(j["kv"], "/kv", &m->kv) && m->kv < 0.0) {
     r->Error("/kv", "expected a number >= 0, got " + Describe(j["kv"]));
   }
-  if (j.contains("centers_s") && r->Array(j["centers_s"], "/centers_s", &m->centers_s, number, kMaxBasis)) {
+  if (j.contains("centers_s") &&
+      r->Array(j["centers_s"], "/centers_s", &m->centers_s, number, kMaxBasis)) {
     size("/centers_s", m->centers_s.size());
   }
-  if (j.contains("attractors") && r->Array(j["attractors"], "/attractors", &m->attractors, pose, kMaxBasis)) {
+  if (j.contains("attractors") &&
+      r->Array(j["attractors"], "/attractors", &m->attractors, pose, kMaxBasis)) {
     size("/attractors", m->attractors.size());
   }
-  if (j.contains("stiffness") && r->Array(j["stiffness"], "/stiffness", &m->stiffness, matrix, kMaxBasis)) {
+  if (j.contains("stiffness") &&
+      r->Array(j["stiffness"], "/stiffness", &m->stiffness, matrix, kMaxBasis)) {
     size("/stiffness", m->stiffness.size());
   }
   if (j.contains("start")) r->Pose(j["start"], "/start", &m->start);
   if (j.contains("goal")) r->Pose(j["goal"], "/goal", &m->goal);
   if (j.contains("demonstrations")) ReadDemonstrations(j["demonstrations"], r, m);
-  if (j.contains("mean_pose") && r->Array(j["mean_pose"], "/mean_pose", &m->mean_pose, pose, kMaxPoses) &&
+  if (j.contains("mean_pose") &&
+      r->Array(j["mean_pose"], "/mean_pose", &m->mean_pose, pose, kMaxPoses) &&
       m->mean_pose.size() < 2) {
     r->Error("/mean_pose", "expected at least 2 poses, got " + std::to_string(m->mean_pose.size()));
   }

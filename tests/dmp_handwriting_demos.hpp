@@ -27,33 +27,53 @@ inline std::vector<HandwritingShape> HandwritingShapes() {
     return out;
   };
   return {
-      {"S", P({{0.4, 1.0}, {-0.3, 0.95}, {-0.45, 0.7}, {0.3, 0.5}, {0.45, 0.25}, {-0.1, 0.02},
-               {0.0, 0.0}}),
+      {"S",
+       P({{0.4, 1.0},
+          {-0.3, 0.95},
+          {-0.45, 0.7},
+          {0.3, 0.5},
+          {0.45, 0.25},
+          {-0.1, 0.02},
+          {0.0, 0.0}}),
        4.0},
       {"C", P({{0.5, 0.9}, {-0.1, 1.0}, {-0.5, 0.6}, {-0.45, 0.15}, {-0.1, -0.05}, {0.0, 0.0}}),
        3.0},
-      {"spiral", P({{1.0, 0.0}, {0.7, 0.8}, {-0.5, 0.6}, {-0.6, -0.3}, {0.2, -0.4}, {0.3, 0.1},
-                    {0.05, 0.15}, {0.0, 0.0}}),
+      {"spiral",
+       P({{1.0, 0.0},
+          {0.7, 0.8},
+          {-0.5, 0.6},
+          {-0.6, -0.3},
+          {0.2, -0.4},
+          {0.3, 0.1},
+          {0.05, 0.15},
+          {0.0, 0.0}}),
        8.0},
-      {"W", P({{-0.8, 0.8}, {-0.6, 0.0}, {-0.4, -0.1}, {-0.2, 0.6}, {0.0, 0.7}, {0.2, 0.0},
-               {0.35, -0.1}, {0.0, 0.0}}),
+      {"W",
+       P({{-0.8, 0.8},
+          {-0.6, 0.0},
+          {-0.4, -0.1},
+          {-0.2, 0.6},
+          {0.0, 0.7},
+          {0.2, 0.0},
+          {0.35, -0.1},
+          {0.0, 0.0}}),
        6.0},
-      {"loop", P({{-0.7, 0.2}, {0.2, 0.1}, {0.5, 0.6}, {0.1, 0.9}, {-0.2, 0.5}, {0.1, -0.1},
-                  {0.0, 0.0}}),
+      {"loop",
+       P({{-0.7, 0.2}, {0.2, 0.1}, {0.5, 0.6}, {0.1, 0.9}, {-0.2, 0.5}, {0.1, -0.1}, {0.0, 0.0}}),
        5.0},
-      {"J", P({{0.3, 1.0}, {0.3, 0.6}, {0.3, 0.2}, {0.1, -0.1}, {-0.3, -0.1}, {-0.3, 0.1},
-               {0.0, 0.0}}),
+      {"J",
+       P({{0.3, 1.0}, {0.3, 0.6}, {0.3, 0.2}, {0.1, -0.1}, {-0.3, -0.1}, {-0.3, 0.1}, {0.0, 0.0}}),
        3.5},
   };
 }
 
 struct HandwritingOptions {
-  int count = 7;                 // tracings of the shape
-  double size_m = 0.1;           // the unit box's side, m
-  double duration_scale = 1.0;   // multiplies the shape's duration
-  double rate_hz = 100.0;        // mean sampling rate
-  double point_jitter = 0.03;    // control point jitter, fraction of the size
-  double noise = 0.001;          // digitiser noise, fraction of the size
+  int count = 7;                // tracings of the shape
+  double size_m = 0.1;          // the unit box's side, m
+  double duration_scale = 1.0;  // multiplies the shape's duration
+  double rate_hz = 100.0;       // mean sampling rate
+  double point_jitter = 0.03;   // control point jitter, fraction of the size
+  double noise = 0.001;         // digitiser noise, fraction of the size
   std::uint64_t seed = 7;
 };
 
@@ -83,8 +103,8 @@ inline std::vector<Demonstration> HandwritingDemos(const HandwritingShape& shape
       for (int a = 0; a < 3; ++a) p[a] += rng.Normal(0.0, o.noise * o.size_m);
       d.t_s.push_back(u * D);
       d.p_VE_V_m.push_back(p);
-      d.rpy_VE_rad.push_back(rpy + Vec3(rng.Normal(0, 1e-3), rng.Normal(0, 1e-3),
-                                        rng.Normal(0, 1e-3)));
+      d.rpy_VE_rad.push_back(rpy +
+                             Vec3(rng.Normal(0, 1e-3), rng.Normal(0, 1e-3), rng.Normal(0, 1e-3)));
     }
     demos.push_back(std::move(d));
   }

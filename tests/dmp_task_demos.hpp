@@ -17,11 +17,11 @@ namespace valvesim::testing {
 
 struct PoseTask {
   std::string name;
-  std::vector<Vec3> points;    // key positions in a unit box (the last is the end)
+  std::vector<Vec3> points;     // key positions in a unit box (the last is the end)
   std::vector<Vec3> rotations;  // key rotation vectors of R R_end^T, rad (the last is 0)
-  Vec3 end_rpy;                // R_end
+  Vec3 end_rpy;                 // R_end
   double duration_s;
-  bool crosses_pi;             // rpy yaw crosses +-pi, or the rotation passes 180 deg
+  bool crosses_pi;  // rpy yaw crosses +-pi, or the rotation passes 180 deg
 };
 
 /// Key rotations from key orientations given as rpy (each taken continuous with the next,
@@ -45,7 +45,8 @@ inline std::vector<Vec3> RotationKeysFromRpy(const std::vector<Vec3>& rpy) {
 inline std::vector<PoseTask> PoseTasks() {
   const Vec3 screw_axis = Vec3(0.3, 0.2, 1.0).normalized();
   std::vector<Vec3> screw;
-  for (double f : {1.0, 0.8, 0.6, 0.4, 0.2, 0.0}) screw.push_back(-DegToRad(240.0) * f * screw_axis);
+  for (double f : {1.0, 0.8, 0.6, 0.4, 0.2, 0.0})
+    screw.push_back(-DegToRad(240.0) * f * screw_axis);
   return {
       {"pour",
        {{0.8, 0.2, -0.6}, {0.5, 0.5, -0.9}, {0.1, 0.4, -0.5}, {0.05, 0.1, -0.1}, {0, 0, 0}},
@@ -73,8 +74,12 @@ inline std::vector<PoseTask> PoseTasks() {
        {0.2, 0.7, -0.4},
        10.0,
        false},
-      {"screw", {{0.1, 0.05, -0.6}, {0.06, 0.04, -0.4}, {0.02, 0.01, -0.2}, {0, 0, 0}}, screw,
-       {0.1, -0.3, 0.4}, 12.0, true},
+      {"screw",
+       {{0.1, 0.05, -0.6}, {0.06, 0.04, -0.4}, {0.02, 0.01, -0.2}, {0, 0, 0}},
+       screw,
+       {0.1, -0.3, 0.4},
+       12.0,
+       true},
       {"pick_place",
        {{0.9, 0.0, -0.3}, {0.7, 0.2, -0.8}, {0.3, 0.5, -0.8}, {0.05, 0.3, -0.3}, {0, 0, 0}},
        {{0.4, -0.3, 0.6}, {0.3, -0.2, 0.5}, {0.1, 0.1, 0.2}, {0.0, 0.05, 0.05}, {0, 0, 0}},
@@ -92,13 +97,13 @@ inline std::vector<PoseTask> PoseTasks() {
 
 struct PoseTaskOptions {
   int count = 9;
-  double size_m = 0.3;          // the unit box's side, m
-  double duration_scale = 1.0;  // multiplies the task's duration
+  double size_m = 0.3;            // the unit box's side, m
+  double duration_scale = 1.0;    // multiplies the task's duration
   double duration_spread = 0.15;  // durations uniform in (1 +- spread) x
   double rate_hz = 50.0;
-  double point_jitter = 0.03;      // fraction of the size
+  double point_jitter = 0.03;  // fraction of the size
   double rotation_jitter_rad = 0.03;
-  double noise = 0.001;            // position noise, fraction of the size
+  double noise = 0.001;  // position noise, fraction of the size
   double noise_rad = 0.002;
   std::uint64_t seed = 11;
 };
@@ -115,10 +120,12 @@ inline std::vector<Demonstration> PoseTaskDemos(const PoseTask& task,
   for (int m = 0; m < o.count; ++m) {
     std::vector<Vec3> pts = task.points, rots = task.rotations;
     for (std::size_t i = 0; i + 1 < pts.size(); ++i) pts[i] += Jitter(&rng, o.point_jitter);
-    for (std::size_t i = 0; i + 1 < rots.size(); ++i) rots[i] += Jitter(&rng, o.rotation_jitter_rad);
-    const Mat3 R_end = Eigen::AngleAxisd(0.2 * o.rotation_jitter_rad, Jitter(&rng, 1.0).normalized())
-                           .toRotationMatrix() *
-                       RotationFromRpy(task.end_rpy);
+    for (std::size_t i = 0; i + 1 < rots.size(); ++i)
+      rots[i] += Jitter(&rng, o.rotation_jitter_rad);
+    const Mat3 R_end =
+        Eigen::AngleAxisd(0.2 * o.rotation_jitter_rad, Jitter(&rng, 1.0).normalized())
+            .toRotationMatrix() *
+        RotationFromRpy(task.end_rpy);
     const double D = o.duration_scale * task.duration_s *
                      rng.Uniform(1.0 - o.duration_spread, 1.0 + o.duration_spread);
     const double warp = rng.Uniform(-0.3, 0.3);
@@ -131,10 +138,10 @@ inline std::vector<Demonstration> PoseTaskDemos(const PoseTask& task,
       const double w = TimeWarp(u, warp);
       const Vec3 r = ClampedBSpline(rots, w);
       const double angle = r.norm();
-      const Mat3 R_rel = angle < 1e-12 ? Mat3::Identity()
-                                       : Mat3(Eigen::AngleAxisd(angle, r / angle));
-      const Mat3 R_noise = Eigen::AngleAxisd(o.noise_rad, Jitter(&rng, 1.0).normalized())
-                               .toRotationMatrix();
+      const Mat3 R_rel =
+          angle < 1e-12 ? Mat3::Identity() : Mat3(Eigen::AngleAxisd(angle, r / angle));
+      const Mat3 R_noise =
+          Eigen::AngleAxisd(o.noise_rad, Jitter(&rng, 1.0).normalized()).toRotationMatrix();
       d.t_s.push_back(u * D);
       d.p_VE_V_m.push_back(o.size_m * ClampedBSpline(pts, w) + Jitter(&rng, o.noise * o.size_m));
       d.rpy_VE_rad.push_back(RpyFromRotation(R_noise * R_rel * R_end));

@@ -76,8 +76,9 @@ struct RawMeasures {
 
 /// Rolls `model` out from its start at rest with steps of dt_s, landing exactly on T, and on
 /// for post_s; measures it against the raw demonstrations.
-inline RawMeasures MeasureAgainstDemos(const DmpModel& model, const std::vector<Demonstration>& demos,
-                                       double dt_s, double post_s) {
+inline RawMeasures MeasureAgainstDemos(const DmpModel& model,
+                                       const std::vector<Demonstration>& demos, double dt_s,
+                                       double post_s) {
   RawMeasures r;
   const double T = model.duration_s;
   Vec3 lo = RawMeanPosition(demos, 0.0), hi = lo;

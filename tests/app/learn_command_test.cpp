@@ -7,11 +7,11 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "core/dmp_report.hpp"
 #include "dmp_synthetic_demos.hpp"
 #include "scenarios/demonstration_io.hpp"
 #include "scenarios/dmp_io.hpp"
 #include "scenarios/scenario_io.hpp"
-#include "core/dmp_report.hpp"
 #include "test_support.hpp"
 
 namespace valvesim {

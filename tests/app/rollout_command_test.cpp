@@ -103,7 +103,8 @@ TEST_F(RolloutCommandTest, BadOptionsAreRefusedAndWriteNothing) {
   EXPECT_THAT(Expect2(o), HasSubstr("more than 10^7 samples"));
   o = Options();
   o.out_file = dir_ / "absent" / "r.csv";
-  EXPECT_THAT(Expect2(o), HasSubstr("the folder " + (dir_ / "absent").string() + " does not exist"));
+  EXPECT_THAT(Expect2(o),
+              HasSubstr("the folder " + (dir_ / "absent").string() + " does not exist"));
   o = Options();
   o.model_file = dir_.Write("bad.json", "{\"format\": \"valvesim-dmp\", \"version\": 2}");
   EXPECT_THROW(

@@ -122,9 +122,10 @@ TEST(DmpLearn, RidgePullsEachAttractorTowardTheTargetAtItsCentre) {
   double moved = 0.0;
   for (int i = 0; i < K; ++i) {
     EXPECT_LT((model.attractors[i] - MU.row(i).transpose()).norm(), 1e-9) << i;
-    moved = std::max(moved, (MU.row(i) - Ybar.row(static_cast<int>(std::lround(
-                                                 static_cast<double>(i) * (N - 1) / (K - 1)))))
-                                .norm());
+    moved = std::max(
+        moved, (MU.row(i) -
+                Ybar.row(static_cast<int>(std::lround(static_cast<double>(i) * (N - 1) / (K - 1)))))
+                   .norm());
   }
   EXPECT_GT(moved, 0.0);
   // The default ridge changes a well-conditioned fit by far less than the data's noise.
@@ -191,12 +192,12 @@ TEST(DmpLearn, QuaternionGoalIsTheMeanEndRotation) {
   DmpParams p;
   p.orientation = "quaternion";
   const DmpModel model = LearnDmp(demos, p);
-  EXPECT_LT(testing::AngleDeg(testing::PoseRotation(model.goal),
-                              testing::RawMeanRotation(demos, 1.0)),
-            1e-3);
-  EXPECT_LT(testing::AngleDeg(testing::PoseRotation(model.start),
-                              testing::RawMeanRotation(demos, 0.0)),
-            0.1);
+  EXPECT_LT(
+      testing::AngleDeg(testing::PoseRotation(model.goal), testing::RawMeanRotation(demos, 1.0)),
+      1e-3);
+  EXPECT_LT(
+      testing::AngleDeg(testing::PoseRotation(model.start), testing::RawMeanRotation(demos, 0.0)),
+      0.1);
 }
 
 TEST(DmpLearn, RejectsUnidentifiableAttractorsWithoutARidge) {

@@ -67,7 +67,7 @@ TEST(DmpParams, CountsAreBoundedAndTheIntegrationMustBeStable) {
   p = DmpParams{};
   p.stiffness = "scalar";
   p.kp = 1e4;
-  p.kp_max = 2e4;  // with scalar stiffness kp counts
+  p.kp_max = 2e4;          // with scalar stiffness kp counts
   p.kv_mode = "critical";  // kv = 200 1/s
   issues = DmpParamIssues(p);
   ASSERT_EQ(issues.size(), 2u);

@@ -1,10 +1,11 @@
 // The learning report and its checks (core/dmp_report.cpp): its numbers against independent
 // measures, and the refusals it makes, with their causes.
+#include "core/dmp_report.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "core/dmp.hpp"
-#include "core/dmp_report.hpp"
 #include "dmp_synthetic_demos.hpp"
 #include "dmp_task_demos.hpp"
 #include "dmp_test_metrics.hpp"

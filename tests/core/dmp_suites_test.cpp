@@ -44,11 +44,12 @@ RawMeasures LearnAndCheck(const std::string& name, const std::vector<Demonstrati
   const DmpModel model = LearnDmp(demos, params);
   const double T = model.duration_s;
   const RawMeasures r = testing::MeasureAgainstDemos(model, demos, StepFor(T), 3.0 * T);
-  std::printf("%-22s %-10s %-7s T %7.2f s  size %8.4g m %6.1f deg | rms %.3f%% end %.3f%% "
-              "post %.3f%% | rms %.3f deg end %.3f deg post %.3f deg\n",
-              name.c_str(), mode.orientation, mode.stiffness, T, r.size_m, r.size_deg,
-              100 * r.rms_m / r.size_m, 100 * r.end_m / r.size_m, 100 * r.post_m / r.size_m,
-              r.rms_deg, r.end_deg, r.post_deg);
+  std::printf(
+      "%-22s %-10s %-7s T %7.2f s  size %8.4g m %6.1f deg | rms %.3f%% end %.3f%% "
+      "post %.3f%% | rms %.3f deg end %.3f deg post %.3f deg\n",
+      name.c_str(), mode.orientation, mode.stiffness, T, r.size_m, r.size_deg,
+      100 * r.rms_m / r.size_m, 100 * r.end_m / r.size_m, 100 * r.post_m / r.size_m, r.rms_deg,
+      r.end_deg, r.post_deg);
   EXPECT_LE(r.rms_m, 0.01 * r.size_m);
   EXPECT_LE(r.end_m, 0.01 * r.size_m);
   EXPECT_LE(r.post_m, 0.01 * r.size_m);
@@ -73,8 +74,8 @@ double LargestAngleDeg(const std::vector<Vec6>& a, const std::vector<Vec6>& b) {
   EXPECT_EQ(a.size(), b.size());
   double worst = 0.0;
   for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
-    worst = std::max(worst, testing::AngleDeg(testing::PoseRotation(a[k]),
-                                              testing::PoseRotation(b[k])));
+    worst = std::max(worst,
+                     testing::AngleDeg(testing::PoseRotation(a[k]), testing::PoseRotation(b[k])));
   }
   return worst;
 }
@@ -104,8 +105,7 @@ TEST(DmpSuites, PoseTasksInEveryModeAndTheModesAgree) {
     ASSERT_EQ(demos.size(), 9u);
     for (const char* stiffness : {"learned", "scalar"}) {
       const RawMeasures rpy = LearnAndCheck("task " + task.name, demos, {"rpy", stiffness});
-      const RawMeasures quat =
-          LearnAndCheck("task " + task.name, demos, {"quaternion", stiffness});
+      const RawMeasures quat = LearnAndCheck("task " + task.name, demos, {"quaternion", stiffness});
       const double apart_deg = LargestAngleDeg(rpy.poses, quat.poses);
       std::printf("%-22s rpy vs quaternion (%s): at most %.3f deg apart\n", task.name.c_str(),
                   stiffness, apart_deg);
@@ -133,13 +133,11 @@ TEST(DmpSuites, PoseTasksCrossPiAndComeNearGimbalLock) {
   EXPECT_GE(wraps, 9);  // every demonstration's yaw wraps through +-pi
   // The screw turns 240 deg: past pi relative to its end.
   const auto screw = testing::PoseTaskDemos(testing::PoseTasks()[3]);
-  EXPECT_GT(testing::AngleDeg(testing::PoseRotation((Vec6() << Vec3::Zero(),
-                                                     screw[0].rpy_VE_rad.front())
-                                                        .finished()),
-                              testing::PoseRotation((Vec6() << Vec3::Zero(),
-                                                     screw[0].rpy_VE_rad.back())
-                                                        .finished())),
-            100.0);  // 240 deg apart reads as 120 deg geodesically
+  EXPECT_GT(
+      testing::AngleDeg(
+          testing::PoseRotation((Vec6() << Vec3::Zero(), screw[0].rpy_VE_rad.front()).finished()),
+          testing::PoseRotation((Vec6() << Vec3::Zero(), screw[0].rpy_VE_rad.back()).finished())),
+      100.0);  // 240 deg apart reads as 120 deg geodesically
 }
 
 // Durations 1-200 s and sizes 2 mm - 3 m, the pick-and-place task scaled in time and space.

@@ -8,10 +8,9 @@
 #include <cstdlib>
 #include <new>
 
+#include "allocation_counter.hpp"  // the hot paths allocate nothing
 #include "core/scenario.hpp"
 #include "dmp_synthetic_demos.hpp"
-
-#include "allocation_counter.hpp"  // the hot paths allocate nothing
 
 namespace valvesim {
 namespace {

@@ -166,8 +166,9 @@ TEST_F(DmpIoTest, InconsistentModelsAreRejectedWithTheirPointer) {
                                              "has eigenvalues in ["));
   j = DmpModelToJson(Model());
   j["mean_pose"].erase(0);
-  EXPECT_EQ(ErrorOf(j), File() + ": /mean_pose: inconsistent model: needs params/num_samples "
-                                 "(500) mean poses, got 499");
+  EXPECT_EQ(ErrorOf(j), File() +
+                            ": /mean_pose: inconsistent model: needs params/num_samples "
+                            "(500) mean poses, got 499");
 }
 
 // Counts are bounded before anything is read, so a hostile file cannot ask for huge arrays.
