@@ -35,8 +35,8 @@ TEST(Cli, HelpAndVersion) {
   const Result v = Cli("--version");
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_THAT(v.output, HasSubstr("valvesim "));
-  for (const char* sub : {"run", "validate", "schema", "demos", "learn", "rollout", "template",
-                          "render", "detect"}) {
+  for (const char* sub :
+       {"run", "validate", "schema", "demos", "learn", "rollout", "template", "render", "detect"}) {
     const Result h = Cli(std::string(sub) + " --help");
     EXPECT_EQ(h.exit_code, 0) << sub;
     EXPECT_THAT(h.output, HasSubstr("Usage")) << sub;
@@ -47,9 +47,9 @@ TEST(Cli, HelpAndVersion) {
 // demonstrations learn, and their model rolls out.
 TEST(Cli, LearnRefusesAnIllConditionedFitAndRollsOutAGoodOne) {
   TempDir dir;
-  const std::string demos = (testing::SourceDir() / "scenarios" / "demos" / "demo_00.csv").string() +
-                            " " +
-                            (testing::SourceDir() / "scenarios" / "demos" / "demo_01.csv").string();
+  const std::string demos =
+      (testing::SourceDir() / "scenarios" / "demos" / "demo_00.csv").string() + " " +
+      (testing::SourceDir() / "scenarios" / "demos" / "demo_01.csv").string();
   const auto model = dir / "model.json";
   Result r = Cli("learn " + demos + " -o " + model.string() + " --set dmp/basis_width=3");
   EXPECT_EQ(r.exit_code, 2) << r.output;
