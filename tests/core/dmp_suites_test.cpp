@@ -116,6 +116,24 @@ TEST(DmpSuites, PoseTasksInEveryModeAndTheModesAgree) {
   }
 }
 
+// Over the pole: the tilt taken on to 94 deg of pitch. Euler angles flip there (roll and yaw by
+// 180 deg, pitch mirrored), which the rpy mode cannot follow (docs/dmp.md); the quaternion
+// mode does not notice.
+TEST(DmpSuites, QuaternionModePassesOverGimbalLock) {
+  testing::PoseTask task = testing::PoseTasks()[2];
+  task.name = "over_gimbal_lock";
+  task.rotations = testing::RotationKeysFromRpy({{0.4, 0.1, 0.6},
+                                                 {0.3, 1.25, 0.2},
+                                                 {0.15, DegToRad(94.0), -0.1},
+                                                 {0.15, DegToRad(94.0), -0.2},
+                                                 {0.2, 1.1, -0.3},
+                                                 {0.2, 0.7, -0.4}});
+  const auto demos = testing::PoseTaskDemos(task);
+  for (const char* stiffness : {"learned", "scalar"}) {
+    LearnAndCheck("task " + task.name, demos, {"quaternion", stiffness});
+  }
+}
+
 // The data are what they claim: orientations through +-pi and near gimbal lock.
 TEST(DmpSuites, PoseTasksCrossPiAndComeNearGimbalLock) {
   double max_pitch_deg = 0.0;
