@@ -1,0 +1,166 @@
+#include "core/dmp_preprocess.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/dmp_internal.hpp"
+
+namespace valvesim::dmp_internal {
+namespace {
+
+// N poses (p, rpy) at equal steps over the demonstration's own duration, linear interpolation.
+// The angles are unwrapped along the way, the first one moved by whole turns to within pi of
+// `start_reference` (the first demonstration's start), so demonstrations average angle by
+// angle.
+void ResampleInto(const Demonstration& d, int N, const Vec3& start_reference, Traj* out) {
+  const double t0 = d.t_s.front();
+  const double D = d.duration_s();
+  std::size_t j = 0;
+  Vec3 a = UnwrapRpyNear(d.rpy_VE_rad[0], start_reference);
+  Vec3 b = UnwrapRpyNear(d.rpy_VE_rad[1], a);
+  for (int k = 0; k < N; ++k) {
+    const double t = k == N - 1 ? d.t_s.back() : t0 + D * k / (N - 1);
+    while (j + 2 < d.t_s.size() && d.t_s[j + 1] < t) {
+      ++j;
+      a = b;
+      b = UnwrapRpyNear(d.rpy_VE_rad[j + 1], a);
+    }
+    const double f = std::clamp((t - d.t_s[j]) / (d.t_s[j + 1] - d.t_s[j]), 0.0, 1.0);
+    Vec6& x = (*out)[static_cast<std::size_t>(k)];
+    x.head<3>() = (1.0 - f) * d.p_VE_V_m[j] + f * d.p_VE_V_m[j + 1];
+    x.tail<3>() = (1.0 - f) * a + f * b;
+  }
+}
+
+// Centred moving average of `width` (odd) samples; the window shrinks at the ends.
+void SmoothInto(const Traj& in, int width, Traj* out) {
+  const int N = static_cast<int>(in.size());
+  for (int k = 0; k < N; ++k) {
+    const int r = std::min({width / 2, k, N - 1 - k});
+    Vec6 sum = Vec6::Zero();
+    for (int j = k - r; j <= k + r; ++j) sum += in[static_cast<std::size_t>(j)];
+    (*out)[static_cast<std::size_t>(k)] = sum / (2 * r + 1);
+  }
+}
+
+// Central differences inside, one-sided at the two ends.
+void DifferentiateInto(const Traj& in, double dt, Traj* out) {
+  const std::size_t N = in.size();
+  (*out)[0] = (in[1] - in[0]) / dt;
+  (*out)[N - 1] = (in[N - 1] - in[N - 2]) / dt;
+  for (std::size_t k = 1; k + 1 < N; ++k) (*out)[k] = (in[k + 1] - in[k - 1]) / (2.0 * dt);
+}
+
+// Quaternion mode: the orientation of every pose becomes the rotation vector of
+// R_VE R_goal^T, continuous along the demonstration from its end (the principal value).
+void ToRotationVectors(const Mat3& R_goal, Traj* poses) {
+  Vec3 reference = Vec3::Zero();
+  for (auto it = poses->rbegin(); it != poses->rend(); ++it) {
+    const Mat3 R_rel = RotationFromRpy(Vec3(it->tail<3>())) * R_goal.transpose();
+    reference = UnwrapRotationVector(LogRotation(R_rel), reference);
+    it->tail<3>() = reference;
+  }
+}
+
+// Mean pose in rpy from the mean in learning coordinates (quaternion mode), unwrapped from
+// the goal backwards.
+Traj MeanPoseFromRotationVectors(const Traj& mean_z, const Mat3& R_goal, const Vec3& goal_rpy) {
+  Traj out(mean_z.size());
+  Vec3 reference = goal_rpy;
+  for (std::size_t k = mean_z.size(); k-- > 0;) {
+    const Mat3 R = ExpRotation(Vec3(mean_z[k].tail<3>())).toRotationMatrix() * R_goal;
+    reference = UnwrapRpyNear(RpyFromRotation(R), reference);
+    out[k] << mean_z[k].head<3>(), reference;
+  }
+  return out;
+}
+
+// Quaternion mode: R_goal, the Karcher mean of the end orientations, through its rpy (so a
+// saved model reproduces it bit for bit), taken near the mean of the aligned end angles.
+Vec3 QuaternionGoalRpy(const std::vector<Demonstration>& demos, int N, const Vec3& reference,
+                       Traj* scratch) {
+  std::vector<Mat3> ends;
+  Vec3 mean_end = Vec3::Zero();
+  for (const auto& d : demos) {
+    ResampleInto(d, N, reference, scratch);
+    mean_end += scratch->back().tail<3>() / static_cast<double>(demos.size());
+    ends.push_back(RotationFromRpy(Vec3(scratch->back().tail<3>())));
+  }
+  return UnwrapRpyNear(RpyFromRotation(MeanRotation(ends)), mean_end);
+}
+
+// Per-sample sums over the demonstrations.
+struct Accumulator {
+  int count = 0;
+  std::vector<Mat6> m2;  // Welford's co-moment of the target
+
+  void Add(const Traj& x, const Traj& xd, const Traj& xdd, double kp, double kv, LearningData* d) {
+    ++count;
+    const double inv_m = 1.0 / d->num_demos;
+    for (int k = 0; k < d->N; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      d->x[i] += x[i] * inv_m;
+      d->xd[i] += xd[i] * inv_m;
+      d->xdd[i] += xdd[i] * inv_m;
+      const Vec6 y = x[i] + xd[i] * (kv / kp) + xdd[i] / kp;
+      const Vec6 delta = y - d->y[i];
+      d->y[i] += delta / count;
+      m2[i].noalias() += delta * (y - d->y[i]).transpose();
+    }
+  }
+};
+
+}  // namespace
+
+Mat3 MeanRotation(const std::vector<Mat3>& Rs) {
+  Mat3 R = Rs.front();
+  for (int iter = 0; iter < 20; ++iter) {
+    Vec3 mean = Vec3::Zero();
+    for (const Mat3& Rm : Rs) mean += LogRotation(Mat3(Rm * R.transpose()));
+    mean /= static_cast<double>(Rs.size());
+    R = ExpRotation(mean).toRotationMatrix() * R;
+    if (mean.norm() < 1e-15) break;
+  }
+  return R;
+}
+
+LearningData PreprocessDemonstrations(const std::vector<Demonstration>& demos, const DmpParams& p,
+                                      double kv) {
+  LearningData d;
+  d.num_demos = static_cast<int>(demos.size());
+  d.N = p.num_samples;
+  for (const auto& demo : demos) d.T += demo.duration_s() / d.num_demos;
+  d.dt = d.T / (d.N - 1);
+  const auto N = static_cast<std::size_t>(d.N);
+  for (Traj* t : {&d.x, &d.xd, &d.xdd, &d.y}) t->assign(N, Vec6::Zero());
+  Traj pose(N), smooth(N), vel(N), acc(N);
+  const Vec3 reference = demos.front().rpy_VE_rad.front();
+  const bool quaternion = p.orientation == "quaternion";
+  if (quaternion) d.goal_rpy = QuaternionGoalRpy(demos, d.N, reference, &pose);
+  const Mat3 R_goal = RotationFromRpy(d.goal_rpy);
+  Accumulator sums{0, std::vector<Mat6>(N, Mat6::Zero())};
+  for (const auto& demo : demos) {
+    ResampleInto(demo, d.N, reference, &pose);
+    if (quaternion) ToRotationVectors(R_goal, &pose);
+    SmoothInto(pose, p.smoothing_points, &smooth);
+    DifferentiateInto(smooth, d.dt, &vel);
+    SmoothInto(vel, p.smoothing_points, &smooth);
+    DifferentiateInto(smooth, d.dt, &acc);
+    sums.Add(pose, vel, acc, p.kp, kv, &d);
+  }
+  d.y_cov.resize(N);
+  for (std::size_t k = 0; k < N; ++k) {
+    d.y_cov[k] = (0.5 / d.num_demos) * (sums.m2[k] + sums.m2[k].transpose());
+  }
+  if (quaternion) {
+    d.mean_pose = MeanPoseFromRotationVectors(d.x, R_goal, d.goal_rpy);
+    d.goal_coords << d.x.back().head<3>(), Vec3::Zero();  // the chart's origin
+  } else {
+    d.mean_pose = d.x;  // the unsmoothed mean, in p and rpy
+    d.goal_rpy = d.x.back().tail<3>();
+    d.goal_coords = d.x.back();
+  }
+  return d;
+}
+
+}  // namespace valvesim::dmp_internal
