@@ -93,10 +93,11 @@ fs::path DataDir() {
 
 namespace {
 
-// Writes the learned model and the pilot's demonstrations beside the results.
+// Writes the model (learned or loaded) and the pilot's demonstrations recorded now beside the
+// results.
 void WriteModelOutputs(const fs::path& dir, const DmpModel& model, const ModelSource& source) {
-  SaveDmpModel(dir / "model.json", model, "learned by valvesim run");
-  if (source.kind != "pilot") return;
+  SaveDmpModel(dir / "model.json", model, "the model valvesim run reproduced");
+  if (source.recorded.empty()) return;
   fs::create_directories(dir / "demos");
   for (std::size_t k = 0; k < source.recorded.size(); ++k) {
     char name[32];
@@ -125,8 +126,8 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   const double t_start = clock.Seconds();
   const fs::path file =
       options.scenario.empty() ? DataDir() / "scenarios" / "nominal.json" : options.scenario;
-  const Scenario scenario =
-      LoadSimulatedScenario(file, MakeLoadOptions(options.overrides, options.seed));
+  Scenario scenario = LoadSimulatedScenario(file, MakeLoadOptions(options.overrides, options.seed));
+  if (!options.model.empty()) scenario.dmp.model = options.model.lexically_normal().string();
   // Everything the run would fail on later is checked before any work (as validate does).
   CheckScenarioInputs(scenario, file.string(), {.camera = RendersCamera(scenario)});
   if (RendersCamera(scenario)) CheckRenderingAvailable(scenario);

@@ -7,6 +7,7 @@
 
 #include "core/dmp.hpp"
 #include "scenarios/demonstration_io.hpp"
+#include "scenarios/dmp_io.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "vision/camera_pipeline.hpp"
 #include "vision/gl_context.hpp"
@@ -75,6 +76,18 @@ void CheckDemonstrations(const Scenario& s, std::vector<LoadError>* errors) {
     errors->push_back(
         {"/demonstrations/files",
          std::string("expected demonstrations a DMP can be learnt from: ") + e.what()});
+  }
+}
+
+// A saved model (dmp.model) replaces learning: it must load (its own checks, dmp_io.hpp).
+void CheckModel(const Scenario& s, std::vector<LoadError>* errors) {
+  try {
+    LoadDmpModel(s.dmp.model);
+  } catch (const ScenarioError& e) {
+    for (const LoadError& d : e.errors()) {
+      errors->push_back(FileIssue("/dmp/model", s.dmp.model,
+                                  (d.pointer.empty() ? "" : d.pointer + ": ") + d.message));
+    }
   }
 }
 
@@ -164,7 +177,8 @@ cv::Mat DecodeImageBytes(const std::string& bytes, int max_side_px) {
 
 void CheckScenarioInputs(const Scenario& s, const std::string& source, InputNeeds needs) {
   std::vector<LoadError> errors;
-  if (needs.demonstrations) CheckDemonstrations(s, &errors);
+  if (needs.demonstrations && !s.dmp.model.empty()) CheckModel(s, &errors);
+  if (needs.demonstrations && s.dmp.model.empty()) CheckDemonstrations(s, &errors);
   if (needs.camera) CheckTemplate(s, &errors);
   if (!errors.empty()) throw ScenarioError(source, std::move(errors));
 }

@@ -40,7 +40,8 @@ cv::Mat DecodeImageBytes(const std::string& bytes, int max_side_px = 1 << 20);
 cv::Mat ReadImageFile(const std::filesystem::path& file, int max_side_px = 1 << 20);
 
 /// What a command needs of a scenario's files. With `demonstrations` (run, render: they learn
-/// from demonstrations.files), each file parses and the set learns (LearnDmp's checks); with
+/// from demonstrations.files), each file parses and the set learns (LearnDmp's checks), or
+/// the saved model of dmp.model loads when there is one; with
 /// `camera` (camera.mode "render", or the render command), the panel template is a readable
 /// image within the limits that yields enough ORB features. Throws ScenarioError for `source`
 /// with every problem.

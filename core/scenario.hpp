@@ -190,7 +190,7 @@ struct Scenario {
   CameraParams camera;
   VisionParams vision;
   DemonstrationSetParams demonstrations;
-  DmpParams dmp;
+  DmpSection dmp;
   ControllerParams controller;
   PilotParams pilot;
   OutputParams output;

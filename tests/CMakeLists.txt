@@ -62,3 +62,8 @@ target_compile_definitions(e2e_interrupted_run_test PRIVATE
 add_dependencies(e2e_interrupted_run_test valvesim valvesim_rename_killer)
 # Not instrumented: it is preloaded into the (possibly sanitized) executable.
 set_target_properties(valvesim_rename_killer PROPERTIES COMPILE_OPTIONS "" LINK_OPTIONS "")
+# plot.py rollout draws a rollout against its demonstrations (drives the real executable).
+add_test(NAME scripts.plot_rollout
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_rollout_test.py
+                 $<TARGET_FILE:valvesim>)
+set_tests_properties(scripts.plot_rollout PROPERTIES LABELS scripts)
