@@ -39,9 +39,12 @@ add_test(NAME scenarios.shipped_scenarios_match_schema
                  ${PROJECT_SOURCE_DIR}/scenarios/valvesim.schema.json ${VALVESIM_SHIPPED_SCENARIOS})
 set_tests_properties(scenarios.shipped_scenarios_match_schema PROPERTIES LABELS scenarios)
 
-# The sweep planner (scripts/sweep.py).
-add_test(NAME scripts.sweep_plan COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_plan_test.py)
-set_tests_properties(scripts.sweep_plan PROPERTIES LABELS scripts)
+# The sweep scripts (scripts/sweep*.py): sweep files and their expansion, aggregation.
+foreach(_name sweep_spec sweep_stats)
+  add_test(NAME scripts.${_name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/${_name}_test.py)
+  set_tests_properties(scripts.${_name} PROPERTIES LABELS scripts)
+endforeach()
 
 # A sweep run in parallel gives the same bytes as run one at a time (drives the real executable).
 add_test(NAME scripts.sweep_run_parallel_equals_sequential

@@ -1,0 +1,306 @@
+"""Running a planned sweep (used by scripts/sweep.py): validation of every episode with
+`valvesim validate`, GNU parallel as a child that dies with us, Slurm submission and waiting,
+progress with an ETA, and aggregation of the results (scripts/sweep_stats.py).
+"""
+import concurrent.futures
+import ctypes
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import sweep_stats
+from sweep_spec import SweepError, escape, read_json
+
+PR_SET_PDEATHSIG = 1
+MAX_REPORTED = 10  # validation problems printed in full; the rest are counted
+
+
+# --- validation -------------------------------------------------------------------------------
+
+def validate_one(binary, base, params):
+    cmd = [binary, "validate", base]
+    for key, value in params.items():
+        cmd += ["--set", f"{key}={json.dumps(value)}"]
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    except OSError as e:
+        raise SweepError(f"cannot run {binary}: {e.strerror} (build valvesim, or pass --binary)")
+    except subprocess.TimeoutExpired:
+        raise SweepError(f"`{binary} validate` did not answer in 120 s")
+    if r.returncode == 0:
+        return None
+    return (r.stdout + r.stderr).strip() or f"valvesim validate exited {r.returncode}"
+
+
+def source_of(message, ep):
+    """The sweep-file pointer of the override a valvesim message is about (the longest key
+    whose pointer the message names), or None."""
+    best = None
+    for key in ep["params"]:
+        pointer = "/" + key.lstrip("/")
+        if f"{pointer}:" in message or f"{pointer}/" in message:
+            if best is None or len(key) > len(best):
+                best = key
+    return ep["source"].get(best) if best else None
+
+
+def validate(sweep, eps, binary, jobs):
+    """Validates the base scenario and every distinct set of overrides; raises SweepError
+    naming each bad key's place in the sweep file, before anything has run."""
+    path = sweep["path"]
+    problem = validate_one(binary, sweep["base"], {})
+    if problem:
+        raise SweepError(f"{path}: /base: the base scenario is invalid:\n{problem}")
+    distinct = {}
+    for ep in eps:
+        distinct.setdefault(json.dumps(ep["params"], sort_keys=True), ep)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        results = list(pool.map(lambda ep: (ep, validate_one(binary, sweep["base"], ep["params"])),
+                                distinct.values()))
+    failures = [(ep, msg) for ep, msg in results if msg]
+    if not failures:
+        return
+    by_source = {}
+    for ep, msg in failures:
+        by_source.setdefault(source_of(msg, ep) or "", []).append((ep, msg))
+    lines = []
+    for source, items in list(by_source.items())[:MAX_REPORTED]:
+        ep, msg = items[0]
+        who = f"episode {ep['episode']} (" + (f"condition {ep['condition']}, " if ep["condition"]
+                                               else "") + f"seed {ep['seed']})"
+        more = f" (and {len(items) - 1} more episodes)" if len(items) > 1 else ""
+        lines.append(f"{path}: {source or '(the combination of overrides)'}: {who}{more} is "
+                     f"invalid:\n    " + msg.replace("\n", "\n    "))
+    if len(by_source) > MAX_REPORTED:
+        lines.append(f"... and {len(by_source) - MAX_REPORTED} more keys with problems")
+    raise SweepError(f"{len(failures)} of {len(distinct)} distinct episodes are invalid; "
+                     "nothing was run:\n" + "\n".join(lines))
+
+
+# --- results ----------------------------------------------------------------------------------
+
+def read_manifest(out_dir):
+    path = os.path.join(out_dir, "manifest.json")
+    if not os.path.exists(path):
+        raise SweepError(f"{path}: not found (plan the sweep first: sweep.py plan/run/slurm)")
+    doc = read_json(path)
+    if not (isinstance(doc, dict) and isinstance(doc.get("episodes"), list) and
+            all(isinstance(e, dict) and {"episode", "seed", "params"} <= set(e)
+                for e in doc["episodes"])):
+        raise SweepError(f"{path}: not a sweep manifest (expected {{\"sweep\": ..., "
+                         "\"episodes\": [...]}}): plan the sweep again")
+    return doc
+
+
+def finished(out_dir, episode):
+    path = os.path.join(out_dir, "runs", episode, "metrics.json")
+    return sweep_stats.read_metrics(path)[0] == "finished"
+
+
+def unfinished(out_dir):
+    return [e["episode"] for e in read_manifest(out_dir)["episodes"]
+            if not finished(out_dir, e["episode"])]
+
+
+def aggregate(out_dir):
+    manifest = read_manifest(out_dir)
+    rows, param_keys, metric_keys, problems = sweep_stats.collect(out_dir, manifest)
+    for p in problems:
+        print(f"sweep: {p}: counted as missing", file=sys.stderr)
+    conditions = [c["name"] for c in manifest.get("sweep", {}).get("conditions", [])] or [""]
+    named = conditions != [""]
+    header = (["episode"] + (["condition"] if named else []) + ["seed"] + param_keys +
+              ["status", "finished"] + metric_keys)
+    write(out_dir, "summary.csv", sweep_stats.csv_text(header, rows))
+    table = sweep_stats.groups(rows, conditions)
+    write(out_dir, "summary_groups.csv",
+          sweep_stats.csv_text(sweep_stats.GROUP_HEADER, sweep_stats.group_rows(table)))
+    name = manifest.get("sweep", {}).get("name", "sweep")
+    md = sweep_stats.markdown(table, f"sweep {name}: {len(rows)} episodes")
+    write(out_dir, "summary.md", md)
+    print(md, end="")
+    missing = sum(1 for r in rows if r["status"] != "finished")
+    if missing:
+        print(f"sweep: {missing} of {len(rows)} episodes missing ({len(problems)} unreadable)",
+              file=sys.stderr)
+    return 0
+
+
+def write(out_dir, name, text):
+    path = os.path.join(out_dir, name)
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+# --- progress ---------------------------------------------------------------------------------
+
+def progress_mode(requested):
+    if requested != "auto":
+        return requested
+    return "bar" if sys.stderr.isatty() else "lines"
+
+
+def duration(seconds):
+    seconds = int(round(seconds))
+    return f"{seconds // 3600}h{seconds // 60 % 60:02d}m" if seconds >= 3600 else \
+        f"{seconds // 60}m{seconds % 60:02d}s"
+
+
+class Progress:
+    """Counts finished episodes on disk (whatever runs them) and extrapolates an ETA from the
+    ones finished since it was made."""
+
+    def __init__(self, out_dir, episode_ids):
+        self.out_dir, self.ids = out_dir, episode_ids
+        self.t0 = time.monotonic()
+        self.done0 = self.done()
+
+    def done(self):
+        return sum(1 for e in self.ids if os.path.isfile(
+            os.path.join(self.out_dir, "runs", e, "metrics.json")))
+
+    def line(self):
+        done, total = self.done(), len(self.ids)
+        elapsed = time.monotonic() - self.t0
+        text = f"{done}/{total} episodes finished ({100.0 * done / max(total, 1):.0f}%)"
+        new = done - self.done0
+        if new > 0 and done < total:
+            text += f", ETA {duration((total - done) * elapsed / new)}"
+        return text + f", {duration(elapsed)} elapsed"
+
+
+def report_periodically(progress, stop, every_s=30.0):
+    while not stop.wait(every_s):
+        print(f"sweep: {progress.line()}", file=sys.stderr, flush=True)
+
+
+# --- children ---------------------------------------------------------------------------------
+
+def die_with_parent():
+    """preexec_fn: the kernel sends SIGTERM to the child when this process dies (even by
+    SIGKILL), so GNU parallel stops its episodes then too."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+    except OSError:
+        pass
+
+
+class ChildResult:
+    def __init__(self, code, sig):
+        self.code, self.signal = code, sig
+
+
+def run_child(cmd, stdin=None, progress=None):
+    """Runs cmd in our process group (a Ctrl-C reaches it too); SIGINT, SIGTERM or SIGHUP to us
+    is passed on as SIGTERM, and we wait for it to stop its own children."""
+    received = []
+    child = subprocess.Popen(cmd, stdin=stdin, preexec_fn=die_with_parent)
+
+    def forward(signum, _frame):
+        received.append(signum)
+        if child.poll() is None:
+            child.send_signal(signal.SIGTERM)
+
+    old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    stop = threading.Event()
+    reporter = None
+    if progress:
+        reporter = threading.Thread(target=report_periodically, args=(progress, stop), daemon=True)
+        reporter.start()
+    try:
+        code = child.wait()
+    finally:
+        stop.set()
+        for s, handler in old.items():
+            signal.signal(s, handler)
+    return ChildResult(code, received[0] if received else 0)
+
+
+# --- Slurm ------------------------------------------------------------------------------------
+
+def sbatch_script(args, eps, lines):
+    """The job array over `lines` (written to DIR/slurm_jobs.txt); returns (script, tasks)."""
+    out = os.path.abspath(args.out)
+    jobs_file = os.path.join(out, "slurm_jobs.txt")
+    with open(jobs_file + ".tmp", "w", encoding="utf-8") as f:
+        f.write("".join(line + "\n" for line in lines))
+    os.replace(jobs_file + ".tmp", jobs_file)
+    n = len(lines)
+    per_task = max(1, math.ceil(n / max(1, args.max_array_size)))
+    tasks = max(1, math.ceil(n / per_task))
+    os.makedirs(os.path.join(out, "slurm"), exist_ok=True)
+    name = os.path.basename(out) or "sweep"
+    script = f"""#!/bin/bash
+#SBATCH --job-name=valvesim-{escape(name)}
+#SBATCH --array=0-{tasks - 1}
+#SBATCH --cpus-per-task=1
+#SBATCH --output={out}/slurm/%A_%a.log
+# Array task k runs lines k*{per_task}+1 .. (k+1)*{per_task} of slurm_jobs.txt (one episode each).
+rc=0
+first=$(( SLURM_ARRAY_TASK_ID * {per_task} + 1 ))
+for (( i = first; i < first + {per_task} && i <= {n}; i++ )); do
+  cmd=$(sed -n "${{i}}p" '{jobs_file}')
+  bash -c "$cmd" || rc=1
+done
+exit $rc
+"""
+    return script, tasks
+
+
+def submit(script, extra):
+    try:
+        r = subprocess.run(["sbatch", "--parsable", *extra, script], capture_output=True,
+                           text=True, timeout=120)
+    except OSError as e:
+        raise SweepError(f"cannot run sbatch: {e.strerror} (is Slurm's client installed?)")
+    if r.returncode != 0:
+        raise SweepError(f"sbatch refused {script}: {(r.stderr or r.stdout).strip()}")
+    return r.stdout.strip().split(";")[0]
+
+
+def slurm_tasks_left(job):
+    r = subprocess.run(["squeue", "-h", "-r", "-j", job, "-o", "%i %T"], capture_output=True,
+                       text=True, timeout=60)
+    if r.returncode != 0:
+        if "Invalid job id" in r.stderr:
+            return 0
+        raise SweepError(f"squeue failed: {r.stderr.strip()}")
+    return len([line for line in r.stdout.splitlines() if line.strip()])
+
+
+def wait_for_slurm(job, progress, poll_s):
+    """Polls until no task of the job is queued or running, printing progress; cancels the
+    job if we are interrupted. Returns the signal number that interrupted us, or 0."""
+    received = []
+
+    def cancel(signum, _frame):
+        received.append(signum)
+
+    old = {s: signal.signal(s, cancel) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    last = 0.0
+    try:
+        while not received and slurm_tasks_left(job) > 0:
+            if time.monotonic() - last >= max(poll_s, 10.0):
+                print(f"sweep: job {job}: {progress.line()}", file=sys.stderr, flush=True)
+                last = time.monotonic()
+            for _ in range(int(poll_s * 10)):
+                if received:
+                    break
+                time.sleep(0.1)
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
+    if received:
+        subprocess.run(["scancel", job], timeout=60)
+        print(f"sweep: interrupted: cancelled Slurm job {job}; {progress.line()}",
+              file=sys.stderr)
+        return received[0]
+    print(f"sweep: job {job} done: {progress.line()}", file=sys.stderr)
+    return 0
