@@ -43,6 +43,12 @@ class Checker {
       Add(path, "must be a unit vector, got norm " + Num(v.norm()));
     }
   }
+  // A scheduled event must start within the run.
+  void Before(const std::string& path, double start_s, double duration_s) {
+    if (start_s >= duration_s) {
+      Add(path, "must be before sim.duration_s (" + Num(duration_s) + " s), got " + Num(start_s));
+    }
+  }
   std::vector<ScenarioIssue> Take() { return std::move(issues_); }
 
  private:
@@ -144,15 +150,27 @@ std::vector<ScenarioIssue> ValidateScenario(const Scenario& s) {
   for (std::size_t i = 0; i < s.perturbations.size(); ++i) {
     const PushParams& p = s.perturbations[i];
     const std::string path = "/perturbations/" + std::to_string(i);
-    if (p.start_s >= s.sim.duration_s) {
-      c.Add(path + "/start_s", "must be before sim.duration_s (" + Num(s.sim.duration_s) +
-                                   " s), got " + Num(p.start_s));
-    }
+    c.Before(path + "/start_s", p.start_s, s.sim.duration_s);
     if (p.type == "force" && !p.impulse_Ns.isZero()) {
       c.Add(path + "/impulse_Ns", "applies to type \"impulse\" only; this push is a force");
     }
     if (p.type == "impulse" && !p.force_N.isZero()) {
       c.Add(path + "/force_N", "applies to type \"force\" only; this push is an impulse");
+    }
+  }
+
+  for (std::size_t i = 0; i < s.camera_occlusions.size(); ++i) {
+    c.Before("/camera_occlusions/" + std::to_string(i) + "/start_s", s.camera_occlusions[i].start_s,
+             s.sim.duration_s);
+  }
+  for (std::size_t i = 0; i < s.thruster_failures.size(); ++i) {
+    const ThrusterFailureParams& f = s.thruster_failures[i];
+    const std::string path = "/thruster_failures/" + std::to_string(i);
+    c.Before(path + "/start_s", f.start_s, s.sim.duration_s);
+    if (f.thruster >= static_cast<int>(s.vehicle.thrusters.size())) {
+      c.Add(path + "/thruster", "must be < " + std::to_string(s.vehicle.thrusters.size()) +
+                                    " (the number of vehicle.thrusters), got " +
+                                    std::to_string(f.thruster));
     }
   }
 

@@ -132,6 +132,8 @@ struct Scenario {
   ContactParams contacts;
   TaskParams task;
   std::vector<PushParams> perturbations;
+  std::vector<CameraOcclusionParams> camera_occlusions;
+  std::vector<ThrusterFailureParams> thruster_failures;
   CurrentParams current;
   SensorParams sensors;
   NavigationParams navigation;
@@ -157,6 +159,10 @@ struct Scenario {
     a->Visit("contacts", &contacts, {.doc = "collisions with the panel and valves"});
     a->Visit("task", &task, {.doc = "which valve, how far, grasp tolerances"});
     a->Visit("perturbations", &perturbations, {.doc = "scheduled pushes"});
+    a->Visit("camera_occlusions", &camera_occlusions,
+             {.doc = "scheduled windows in which the camera sees nothing"});
+    a->Visit("thruster_failures", &thruster_failures,
+             {.doc = "scheduled thruster failures (zero or reduced thrust from a time on)"});
     a->Visit("current", &current, {.doc = "water current"});
     a->Visit("sensors", &sensors, {.doc = "navigation sensors"});
     a->Visit("navigation", &navigation, {.doc = "EKF-SLAM: process noise, gates, initial fix"});

@@ -128,13 +128,17 @@ void Simulation::SampleSensors() { sensors_.Sample(step_ + 1, world_.vehicle(), 
 void Simulation::CameraTick() {
   camera_ticked_ = perception_ != nullptr;
   if (!perception_) return;
+  ++summary_.camera_frames;
+  if (world_.camera_occluded()) {  // no image reaches perception (scenario.camera_occlusions)
+    has_detection_ = false;
+    return;
+  }
   std::optional<Pose3> prior_X_CP;
   if (const auto landmark = navigator_.ekf().landmark(0)) {
     const Pose3 X_WC = X_WB_estimate() * scenario_.camera.X_BC();
     prior_X_CP = X_WC.inverse() * landmark->X_WP();
   }
   has_detection_ = perception_->Observe(world_.scene_state(), prior_X_CP, &detection_);
-  ++summary_.camera_frames;
 }
 
 void Simulation::NavigationTick() {

@@ -38,7 +38,9 @@ void World::Step() {
 }
 
 void World::ApplyPerturbations() {
-  impl_->perturbations.Update(impl_->step, impl_->vehicle.X_WB().linear(), &impl_->events);
+  Impl& m = *impl_;
+  m.perturbations.Update(m.step, m.vehicle.X_WB().linear(), &m.events);
+  m.thrusters.SetThrustFactors(m.perturbations.thrust_factors());
 }
 
 void World::ApplyHydrodynamics() {
@@ -117,6 +119,7 @@ int World::num_thrusters() const { return impl_->thrusters.size(); }
 std::span<const double> World::thruster_commands() const { return impl_->thrusters.commands(); }
 std::span<const double> World::thrusts_N() const { return impl_->thrusters.thrusts_N(); }
 Vec3 World::current_W() const { return impl_->perturbations.current_W(); }
+bool World::camera_occluded() const { return impl_->perturbations.camera_occluded(); }
 const ContactStats& World::contact_stats() const { return impl_->contacts.stats(); }
 
 SceneState World::scene_state() const {

@@ -25,6 +25,8 @@
 //   perturbation_start  [index, kind (force|impulse), frame, force_N_x.. or impulse_Ns_x..,
 //                        duration_s]; perturbation_end [index]
 //   current_start       t = 0 [model, velocity_W_m_s_x..]; current_step [velocity_W_m_s_x..]
+//   camera_occlusion_start [index, duration_s]; camera_occlusion_end [index]
+//   thruster_failure    [index, thruster, name, thrust_factor]
 //   gripper_close, gripper_open [gap_m]
 //   grasp               [valve, position_error_m, angle_error_deg, approach_error_deg,
 //                        bar_error_deg, message, valve_angle_deg]
@@ -125,6 +127,8 @@ class World {
   std::span<const double> thruster_commands() const;
   std::span<const double> thrusts_N() const;   // thrust acting now, N
   Vec3 current_W() const;                       // water velocity in the last step, m/s
+  /// Whether the camera sees nothing in this step (scenario.camera_occlusions).
+  bool camera_occluded() const;
   const ContactStats& contact_stats() const;
   /// What the camera sees now (true state), for the renderer.
   SceneState scene_state() const;

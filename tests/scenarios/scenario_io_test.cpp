@@ -123,6 +123,29 @@ TEST_F(ScenarioIoTest, CrossFieldChecksNameTheirPath) {
               HasSubstr("/vehicle/added_mass_kg: must be equal on the three axes"));
 }
 
+TEST_F(ScenarioIoTest, CameraOcclusionsAndThrusterFailuresLoadAndAreChecked) {
+  const Scenario s = Load(R"({
+    "camera_occlusions": [{"start_s": 20, "duration_s": 6}],
+    "thruster_failures": [{"thruster": 4, "start_s": 15, "thrust_factor": 0.5}]})");
+  ASSERT_EQ(s.camera_occlusions.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.camera_occlusions[0].duration_s, 6.0);
+  ASSERT_EQ(s.thruster_failures.size(), 1u);
+  EXPECT_EQ(s.thruster_failures[0].thruster, 4);
+  EXPECT_DOUBLE_EQ(s.thruster_failures[0].thrust_factor, 0.5);
+  const std::string e = ErrorOf(R"({"sim": {"duration_s": 30},
+    "camera_occlusions": [{"start_s": 31}, {"start_s": 1, "duration_s": 0}],
+    "thruster_failures": [{"thruster": 5}, {"thruster": -1}, {"start_s": 40},
+                          {"thrust_factor": 1.5}]})");
+  EXPECT_THAT(e, HasSubstr("/camera_occlusions/0/start_s: must be before sim.duration_s (30 s), "
+                           "got 31"));
+  EXPECT_THAT(e, HasSubstr("/camera_occlusions/1/duration_s: expected a number > 0"));
+  EXPECT_THAT(e, HasSubstr("/thruster_failures/0/thruster: must be < 5 (the number of "
+                           "vehicle.thrusters), got 5"));
+  EXPECT_THAT(e, HasSubstr("/thruster_failures/1/thruster: expected an integer >= 0"));
+  EXPECT_THAT(e, HasSubstr("/thruster_failures/2/start_s: must be before sim.duration_s"));
+  EXPECT_THAT(e, HasSubstr("/thruster_failures/3/thrust_factor: expected a number in [0, 1]"));
+}
+
 TEST_F(ScenarioIoTest, OverridesSetAnyResolvedFieldAndRejectUnknownOnes) {
   options_.overrides = {"/vehicle/thrusters/4/max_thrust_N=80", "camera/mode=model", "seed=77"};
   const Scenario s = Load("{}");

@@ -55,6 +55,33 @@ TEST(Thrusters, SeededNoiseHasItsStandardDeviationAndRepeats) {
   EXPECT_NEAR(sd, 2.0, 0.06);
 }
 
+TEST(Thrusters, AFailedThrusterGivesItsFractionOfTheThrustNoiseIncluded) {
+  VehicleParams v;
+  for (ThrusterParams& p : v.thrusters) p.noise_std_N = 2.0;
+  Thrusters healthy(v, 7, 0.001);
+  Thrusters failed(v, 7, 0.001);
+  const std::array<double, 5> u = {0.8, 0.8, -0.5, 0.5, 0.3};
+  healthy.SetCommands(u);
+  failed.SetCommands(u);
+  const std::array<double, 5> factors = {1.0, 0.0, 0.5, 1.0, 0.25};
+  failed.SetThrustFactors(factors);
+  for (int i = 0; i < 2000; ++i) {
+    healthy.Step();
+    failed.Step();
+    for (std::size_t k = 0; k < 5; ++k) {
+      ASSERT_EQ(failed.thrusts_N()[k], factors[k] * healthy.thrusts_N()[k]) << k;
+    }
+  }
+  EXPECT_EQ(failed.thrusts_N()[1], 0.0);
+  EXPECT_GT(std::abs(failed.thrusts_N()[2]), 10.0);
+  // Healed, it gives its whole thrust again at once: the lag state never saw the failure.
+  const std::array<double, 5> ones = {1.0, 1.0, 1.0, 1.0, 1.0};
+  failed.SetThrustFactors(ones);
+  healthy.Step();
+  failed.Step();
+  EXPECT_EQ(failed.thrusts_N()[1], healthy.thrusts_N()[1]);
+}
+
 TEST(Thrusters, RequestedWrenchIsWhatActsOnTheVehicleOnceTheLagSettles) {
   const Scenario s = testing::OpenWaterScenario();
   World w(s);
