@@ -2,10 +2,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 #include "app/atomic_file.hpp"
 #include "app/episodes.hpp"
@@ -206,6 +208,43 @@ int ValidateCommand(const std::vector<fs::path>& files, const std::vector<std::s
       rc = kExitBadInput;
     }
   }
+  return rc;
+}
+
+int ValidateOverrideSets(const std::vector<fs::path>& files,
+                         const std::vector<std::string>& overrides, const fs::path& sets_file,
+                         std::ostream& out) {
+  std::istringstream lines(ReadTextFile(sets_file));
+  int rc = kExitSuccess;
+  int count = 0;
+  std::string line;
+  for (int n = 1; std::getline(lines, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = sets_file.string() + ":" + std::to_string(n) + ": ";
+    std::vector<std::string> sets = overrides;
+    Json j;
+    try {
+      j = Json::parse(line);
+    } catch (const Json::exception&) {
+      j = nullptr;
+    }
+    const auto is_string = [](const Json& s) { return s.is_string(); };
+    if (!j.is_array() || !std::all_of(j.begin(), j.end(), is_string)) {
+      throw UsageError(where + "expected a JSON array of \"pointer=value\" strings");
+    }
+    for (const Json& s : j) sets.push_back(s.get<std::string>());
+    ++count;
+    for (const auto& file : files) {
+      try {
+        LoadScenarioFile(file, MakeLoadOptions(sets, std::nullopt));
+      } catch (const ScenarioError& e) {
+        std::istringstream message(e.what());
+        for (std::string m; std::getline(message, m);) out << where << m << "\n";
+        rc = kExitBadInput;
+      }
+    }
+  }
+  if (rc == kExitSuccess) out << sets_file.string() << ": ok (" << count << " override sets)\n";
   return rc;
 }
 

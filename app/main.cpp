@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
   auto* validate_cmd = app.add_subcommand("validate", "Check scenario files; print ok or every error");
   validate_cmd->add_option("scenarios", validate_files, "Scenario files")->required();
   validate_cmd->add_option("--set", validate_overrides, "Override a field as in run");
+  std::filesystem::path validate_sets_file;
+  validate_cmd->add_option("--sets-file", validate_sets_file,
+                           "Check many sets of overrides: one JSON array of \"pointer=value\" "
+                           "strings per line");
 
   std::filesystem::path schema_out;
   auto* schema_cmd = app.add_subcommand("schema", "Print the JSON Schema of the scenario format");
@@ -80,6 +84,10 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return RunCommand(run, std::cout);
     if (*demos_cmd) return DemosCommand(demos, std::cout);
+    if (*validate_cmd && !validate_sets_file.empty()) {
+      return ValidateOverrideSets(validate_files, validate_overrides, validate_sets_file,
+                                  std::cout);
+    }
     if (*validate_cmd) return ValidateCommand(validate_files, validate_overrides, std::cout);
     if (*schema_cmd) return SchemaCommand(schema_out, std::cout);
     if (*learn_cmd) return LearnCommand(learn_opts, std::cout);

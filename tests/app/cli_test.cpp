@@ -71,6 +71,34 @@ TEST(Cli, ValidateAcceptsTheShippedScenarios) {
   }
 }
 
+TEST(Cli, ValidateChecksManySetsOfOverridesInOneProcess) {
+  TempDir dir;
+  const std::string nominal = (testing::SourceDir() / "scenarios" / "nominal.json").string();
+  const auto good = dir.Write("good.jsonl", R"(["camera/mode=model"]
+
+["perturbations=[]", "task/valve_index=3"]
+)");
+  Result r = Cli("validate " + nominal + " --sets-file " + good.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("good.jsonl: ok (2 override sets)"));
+  const auto bad = dir.Write("bad.jsonl", R"(["camera/mode=model"]
+["vehicle/mas_kg=100"]
+["vehicle/mass_kg=-1", "task/valve_index=7"]
+)");
+  r = Cli("validate " + nominal + " --set camera/mode=model --sets-file " + bad.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("bad.jsonl:2: --set vehicle/mas_kg=100: /vehicle/mas_kg: no "
+                                  "such field in the scenario"));
+  EXPECT_THAT(r.output, HasSubstr("bad.jsonl:3: "));
+  EXPECT_THAT(r.output, HasSubstr("/vehicle/mass_kg: expected a number > 0"));
+  EXPECT_THAT(r.output, HasSubstr("/task/valve_index: must be < 4"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("bad.jsonl:1:")));
+  const auto broken = dir.Write("broken.jsonl", "{\"camera/mode\": \"model\"}\n");
+  r = Cli("validate " + nominal + " --sets-file " + broken.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("broken.jsonl:1: expected a JSON array of \"pointer=value\""));
+}
+
 TEST(Cli, RunWithABadScenarioExitsTwoAndWritesNothing) {
   TempDir dir;
   const auto bad = dir.Write("bad.json", R"({"sim": {"physics_dt_s": 0}})");
