@@ -6,9 +6,11 @@
       learned from (dashed), as in the paper's Figs. 9-12 and 14: the 3-D path, and x, y, z,
       roll, pitch, yaw against time. Demonstrations come from the run's resolved scenario
       (demonstrations.files) or, when the pilot recorded them, RUN_DIR/demos/.
-  plot.py sweep SWEEP_DIR --x KEY [--y success] [-o FILE]
-      A metric (default: the success rate) against a swept parameter, from summary.csv
-      (scripts/sweep.py aggregate), with one point per grid value.
+  plot.py sweep SWEEP_DIR --x KEY [--y success|METRIC] [-o FILE]
+      Against a swept parameter (a column of summary.csv, scripts/sweep.py aggregate), one
+      series per condition: the success rate with its 95% Wilson interval and the episode
+      count, or a metric with every episode as a point and its mean (NaN-aware: episodes
+      without the value are left out) as a line. Axes labelled with the units of the names.
 """
 import argparse
 import csv
@@ -79,30 +81,92 @@ def plot_trajectory(args):
     print(out)
 
 
+UNITS = {"_m": "m", "_deg": "deg", "_s": "s", "_N": "N", "_Ns": "N s", "_rad": "rad",
+         "_m_s": "m/s", "_kg": "kg", "_Nm": "N m"}
+
+
+def axis_label(key):
+    """A JSON pointer or metric name with its unit from the name's suffix."""
+    parts = key.split("/")
+    name = parts[-2] if len(parts) > 1 and parts[-1].isdigit() else parts[-1]  # force_N/1
+    for suffix in sorted(UNITS, key=len, reverse=True):
+        if name.endswith(suffix):
+            return f"{key} [{UNITS[suffix]}]"
+    return key
+
+
+def sweep_rows(sweep_dir):
+    path = os.path.join(sweep_dir, "summary.csv")
+    try:
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise SystemExit(f"{path}: cannot read ({e.strerror}): run scripts/sweep.py aggregate")
+    return [r for r in rows if r.get("status", "finished" if r.get("finished") == "True" else "")
+            == "finished"]
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
 def plot_sweep(args):
-    with open(os.path.join(args.sweep_dir, "summary.csv")) as f:
-        rows = [r for r in csv.DictReader(f) if r["finished"] == "True"]
+    """Success rate (with 95% Wilson intervals) or a metric (every episode as a point, the
+    NaN-aware mean as a line) against a swept parameter, one series per condition."""
+    import numpy as np
+
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from sweep_stats import wilson
+
+    rows = sweep_rows(args.sweep_dir)
     if not rows:
         raise SystemExit(f"{args.sweep_dir}: no finished episode in summary.csv")
     if args.x not in rows[0]:
-        raise SystemExit(f"{args.sweep_dir}: no column {args.x!r} in summary.csv")
-    groups = {}
+        raise SystemExit(f"{args.sweep_dir}: no column {args.x!r} in summary.csv (columns: "
+                         f"{', '.join(rows[0])})")
+    if args.y != "success" and args.y not in rows[0]:
+        raise SystemExit(f"{args.sweep_dir}: no column {args.y!r} in summary.csv")
+    series = {}
     for r in rows:
-        groups.setdefault(float(r[args.x]), []).append(r)
-    xs = sorted(groups)
-    if args.y == "success":
-        ys = [100.0 * sum(r["success"] == "True" for r in groups[x]) / len(groups[x]) for x in xs]
-        label = "success rate [%]"
-    else:
-        ys = [sum(float(r[args.y]) for r in groups[x] if r[args.y]) / len(groups[x]) for x in xs]
-        label = f"mean {args.y}"
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(xs, ys, "o-")
-    ax.set_xlabel(args.x)
-    ax.set_ylabel(label)
+        series.setdefault(r.get("condition", ""), []).append(r)
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for k, (cond, cond_rows) in enumerate(series.items()):
+        groups = {}
+        for r in cond_rows:
+            groups.setdefault(number(r[args.x]), []).append(r)
+        xs = sorted(x for x in groups if not math.isnan(x))
+        label = cond or None
+        colour = f"C{k}"
+        if args.y == "success":
+            ok = [sum(r["success"] == "True" for r in groups[x]) for x in xs]
+            n = [len(groups[x]) for x in xs]
+            rate = [100.0 * o / m for o, m in zip(ok, n)]
+            ci = [wilson(o, m) for o, m in zip(ok, n)]
+            err = [[r - 100.0 * lo for r, (lo, _) in zip(rate, ci)],
+                   [100.0 * hi - r for r, (_, hi) in zip(rate, ci)]]
+            ax.errorbar(xs, rate, yerr=err, fmt="o-", color=colour, capsize=3, label=label)
+            for x, y, m in zip(xs, rate, n):
+                ax.annotate(f"n={m}", (x, y), fontsize=7, textcoords="offset points",
+                            xytext=(3, 3))
+        else:
+            span = (max(xs) - min(xs)) if len(xs) > 1 else 1.0
+            for x in xs:
+                ys = np.array([number(r[args.y]) for r in groups[x]])
+                jitter = (np.arange(len(ys)) - (len(ys) - 1) / 2) * 0.004 * span
+                ax.plot(x + jitter, ys, ".", color=colour, alpha=0.5, ms=5)
+            means = [np.nanmean([number(r[args.y]) for r in groups[x]])
+                     if any(not math.isnan(number(r[args.y])) for r in groups[x]) else math.nan
+                     for x in xs]
+            ax.plot(xs, means, "-", color=colour, lw=1.5, label=label)
+    ax.set_xlabel(axis_label(args.x))
+    ax.set_ylabel("success rate [%] (95% Wilson interval)" if args.y == "success"
+                  else f"{axis_label(args.y)}: episodes (points), mean (line)")
     ax.grid(True, alpha=0.3)
-    for x, y in zip(xs, ys):
-        ax.annotate(f"n={len(groups[x])}", (x, y), fontsize=7, textcoords="offset points", xytext=(3, 3))
+    if len(series) > 1:
+        ax.legend(title="condition", fontsize=8)
     fig.tight_layout()
     out = args.out or os.path.join(args.sweep_dir, "sweep.png")
     fig.savefig(out, dpi=120)

@@ -7,9 +7,11 @@ import ctypes
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 
@@ -22,19 +24,36 @@ MAX_REPORTED = 10  # validation problems printed in full; the rest are counted
 
 # --- validation -------------------------------------------------------------------------------
 
-def validate_one(binary, base, params):
-    cmd = [binary, "validate", base]
-    for key, value in params.items():
-        cmd += ["--set", f"{key}={json.dumps(value)}"]
+def run_validate(cmd):
     try:
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=3600)
     except OSError as e:
-        raise SweepError(f"cannot run {binary}: {e.strerror} (build valvesim, or pass --binary)")
+        raise SweepError(f"cannot run {cmd[0]}: {e.strerror} (build valvesim, or pass --binary)")
     except subprocess.TimeoutExpired:
-        raise SweepError(f"`{binary} validate` did not answer in 120 s")
+        raise SweepError(f"`{cmd[0]} validate` did not answer in an hour")
+    return r
+
+
+def validate_chunk(binary, base, chunk, tmp_dir, index):
+    """Validates a list of episodes in one `valvesim validate --sets-file` process; returns
+    {position in chunk: message}."""
+    sets_file = os.path.join(tmp_dir, f"sets{index}.jsonl")
+    with open(sets_file, "w", encoding="utf-8") as f:
+        for ep in chunk:
+            f.write(json.dumps([f"{k}={json.dumps(v)}" for k, v in ep["params"].items()]) + "\n")
+    r = run_validate([binary, "validate", base, "--sets-file", sets_file])
     if r.returncode == 0:
-        return None
-    return (r.stdout + r.stderr).strip() or f"valvesim validate exited {r.returncode}"
+        return {}
+    problems = {}
+    prefix = re.compile(re.escape(sets_file) + r":(\d+): (.*)")
+    for line in (r.stdout + r.stderr).splitlines():
+        m = prefix.search(line)
+        if m:
+            problems.setdefault(int(m.group(1)) - 1, []).append(m.group(2))
+    if not problems:
+        raise SweepError(f"valvesim validate failed (exit {r.returncode}): "
+                         f"{(r.stderr or r.stdout).strip()[-2000:]}")
+    return {k: "\n".join(v) for k, v in problems.items()}
 
 
 def source_of(message, ep):
@@ -50,18 +69,25 @@ def source_of(message, ep):
 
 
 def validate(sweep, eps, binary, jobs):
-    """Validates the base scenario and every distinct set of overrides; raises SweepError
-    naming each bad key's place in the sweep file, before anything has run."""
+    """Validates the base scenario and every distinct set of overrides (in `jobs` processes);
+    raises SweepError naming each bad key's place in the sweep file, before anything has run."""
     path = sweep["path"]
-    problem = validate_one(binary, sweep["base"], {})
-    if problem:
-        raise SweepError(f"{path}: /base: the base scenario is invalid:\n{problem}")
+    r = run_validate([binary, "validate", sweep["base"]])
+    if r.returncode != 0:
+        raise SweepError(f"{path}: /base: the base scenario is invalid:\n"
+                         f"{(r.stdout + r.stderr).strip()}")
     distinct = {}
     for ep in eps:
         distinct.setdefault(json.dumps(ep["params"], sort_keys=True), ep)
-    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        results = list(pool.map(lambda ep: (ep, validate_one(binary, sweep["base"], ep["params"])),
-                                distinct.values()))
+    todo = list(distinct.values())
+    size = max(1, math.ceil(len(todo) / max(1, jobs)))
+    chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
+    with tempfile.TemporaryDirectory(prefix="sweep-validate-") as tmp:
+        with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            found = list(pool.map(lambda ic: validate_chunk(binary, sweep["base"], ic[1], tmp,
+                                                            ic[0]), enumerate(chunks)))
+    results = [(chunk[k], msg) for chunk, problems in zip(chunks, found)
+               for k, msg in sorted(problems.items())]
     failures = [(ep, msg) for ep, msg in results if msg]
     if not failures:
         return

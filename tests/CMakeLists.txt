@@ -32,22 +32,49 @@ target_compile_definitions(app_cli_test PRIVATE VALVESIM_CLI="$<TARGET_FILE:valv
 add_dependencies(app_cli_test valvesim)
 
 # Every shipped scenario validates against the committed JSON Schema (independent validator).
-file(GLOB VALVESIM_SHIPPED_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.json)
+file(GLOB VALVESIM_SHIPPED_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.json
+     ${PROJECT_SOURCE_DIR}/scenarios/suite/*.json)
 list(FILTER VALVESIM_SHIPPED_SCENARIOS EXCLUDE REGEX "valvesim\\.schema\\.json$")
 add_test(NAME scenarios.shipped_scenarios_match_schema
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_schema.py
                  ${PROJECT_SOURCE_DIR}/scenarios/valvesim.schema.json ${VALVESIM_SHIPPED_SCENARIOS})
 set_tests_properties(scenarios.shipped_scenarios_match_schema PROPERTIES LABELS scenarios)
 
-# The sweep scripts (scripts/sweep*.py): sweep files and their expansion, aggregation.
-foreach(_name sweep_spec sweep_stats)
+# The sweep and gate scripts (scripts/sweep*.py, scripts/regress*.py), without the executable.
+foreach(_name sweep_spec sweep_stats regress_compare)
   add_test(NAME scripts.${_name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/${_name}_test.py)
   set_tests_properties(scripts.${_name} PROPERTIES LABELS scripts)
 endforeach()
 
-# A sweep run in parallel gives the same bytes as run one at a time (drives the real executable).
-add_test(NAME scripts.sweep_run_parallel_equals_sequential
+# Sweeps with the real executable: parallel equals sequential byte for byte, validation before
+# anything runs, killing the driver stops its episodes, locks and --resume.
+add_test(NAME scripts.sweep_run
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_run_test.py
                  $<TARGET_FILE:valvesim>)
-set_tests_properties(scripts.sweep_run_parallel_equals_sequential PROPERTIES LABELS scripts)
+set_tests_properties(scripts.sweep_run PROPERTIES LABELS scripts PROCESSORS 2 TIMEOUT 300)
+
+# Sweeps on a real single-node Slurm (munged, slurmctld, slurmd on localhost, started and
+# stopped by the test): a job array equals the same sweep run with GNU parallel, byte for byte.
+# Skipped (77) when not root or Slurm is not installed.
+add_test(NAME scripts.sweep_slurm_job_array_equals_parallel
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/slurm_test.py
+                 $<TARGET_FILE:valvesim>)
+set_tests_properties(scripts.sweep_slurm_job_array_equals_parallel PROPERTIES LABELS scripts
+                     SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2)
+
+# The regression gate (scripts/regress.py): the whole suite with the detection model, and the
+# nominal, pushed and occluded scenarios with the rendered camera, against the committed
+# baseline; then the gate's own tests (a worse gain fails it, update, the README's quotes).
+add_test(NAME scripts.regress_gate_model
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/regress.py check
+                 --binary $<TARGET_FILE:valvesim> -o ${CMAKE_BINARY_DIR}/regress --jobs 2)
+add_test(NAME scripts.regress_gate_render
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/regress.py check --render
+                 --only nominal,paper_pushes,camera_occlusion
+                 --binary $<TARGET_FILE:valvesim> -o ${CMAKE_BINARY_DIR}/regress --jobs 2)
+add_test(NAME scripts.regress
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/regress_test.py
+                 $<TARGET_FILE:valvesim>)
+set_tests_properties(scripts.regress_gate_model scripts.regress_gate_render scripts.regress
+                     PROPERTIES LABELS scripts PROCESSORS 2 TIMEOUT 600)
