@@ -76,36 +76,42 @@ def validate(sweep, eps, binary, jobs):
     if r.returncode != 0:
         raise SweepError(f"{path}: /base: the base scenario is invalid:\n"
                          f"{(r.stdout + r.stderr).strip()}")
-    distinct = {}
+    sharing = {}  # episodes by their overrides: seeds of one cell share them
     for ep in eps:
-        distinct.setdefault(json.dumps(ep["params"], sort_keys=True), ep)
-    todo = list(distinct.values())
+        sharing.setdefault(json.dumps(ep["params"], sort_keys=True), []).append(ep)
+    todo = [group[0] for group in sharing.values()]
     size = max(1, math.ceil(len(todo) / max(1, jobs)))
     chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
     with tempfile.TemporaryDirectory(prefix="sweep-validate-") as tmp:
         with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
             found = list(pool.map(lambda ic: validate_chunk(binary, sweep["base"], ic[1], tmp,
                                                             ic[0]), enumerate(chunks)))
-    results = [(chunk[k], msg) for chunk, problems in zip(chunks, found)
-               for k, msg in sorted(problems.items())]
-    failures = [(ep, msg) for ep, msg in results if msg]
-    if not failures:
-        return
+    failures = [(chunk[k], msg) for chunk, problems in zip(chunks, found)
+                for k, msg in sorted(problems.items())]
+    if failures:
+        raise SweepError(invalid_report(path, failures, sharing, len(eps)))
+
+
+def invalid_report(path, failures, sharing, total):
+    """The message for invalid episodes: per sweep-file key, its first episode and message."""
     by_source = {}
     for ep, msg in failures:
-        by_source.setdefault(source_of(msg, ep) or "", []).append((ep, msg))
+        group = sharing[json.dumps(ep["params"], sort_keys=True)]
+        by_source.setdefault(source_of(msg, ep) or "", []).append((group, msg))
     lines = []
     for source, items in list(by_source.items())[:MAX_REPORTED]:
-        ep, msg = items[0]
+        group, msg = items[0]
+        ep = group[0]
+        count = sum(len(g) for g, _ in items)
         who = f"episode {ep['episode']} (" + (f"condition {ep['condition']}, " if ep["condition"]
                                                else "") + f"seed {ep['seed']})"
-        more = f" (and {len(items) - 1} more episodes)" if len(items) > 1 else ""
-        lines.append(f"{path}: {source or '(the combination of overrides)'}: {who}{more} is "
-                     f"invalid:\n    " + msg.replace("\n", "\n    "))
+        more = f" and {count - 1} more episodes are" if count > 1 else " is"
+        lines.append(f"{path}: {source or '(the combination of overrides)'}: {who}{more} "
+                     "invalid:\n    " + msg.replace("\n", "\n    "))
     if len(by_source) > MAX_REPORTED:
         lines.append(f"... and {len(by_source) - MAX_REPORTED} more keys with problems")
-    raise SweepError(f"{len(failures)} of {len(distinct)} distinct episodes are invalid; "
-                     "nothing was run:\n" + "\n".join(lines))
+    bad = sum(len(sharing[json.dumps(ep["params"], sort_keys=True)]) for ep, _ in failures)
+    return f"{bad} of {total} episodes are invalid; nothing was run:\n" + "\n".join(lines)
 
 
 # --- results ----------------------------------------------------------------------------------
