@@ -113,57 +113,73 @@ def number(text):
         return math.nan
 
 
-def plot_sweep(args):
-    """Success rate (with 95% Wilson intervals) or a metric (every episode as a point, the
-    NaN-aware mean as a line) against a swept parameter, one series per condition."""
-    import numpy as np
-
+def sweep_series(rows, x_key, y_key):
+    """Per condition (file order), the points at each distinct x (sorted): for "success" the
+    count, successes, rate and 95% Wilson interval; for a metric the episodes' values and their
+    NaN-aware mean (nan when no episode has the value)."""
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from sweep_stats import wilson
 
+    series = {}
+    for r in rows:
+        series.setdefault(r.get("condition", ""), {}).setdefault(number(r[x_key]), []).append(r)
+    out = {}
+    for cond, groups in series.items():
+        points = []
+        for x in sorted(x for x in groups if not math.isnan(x)):
+            group = groups[x]
+            if y_key == "success":
+                ok = sum(r["success"] == "True" for r in group)
+                lo, hi = wilson(ok, len(group))
+                points.append({"x": x, "n": len(group), "successes": ok,
+                               "rate": ok / len(group), "lo": lo, "hi": hi})
+            else:
+                values = [number(r[y_key]) for r in group]
+                finite = [v for v in values if not math.isnan(v)]
+                points.append({"x": x, "n": len(group), "values": values,
+                               "mean": sum(finite) / len(finite) if finite else math.nan})
+        out[cond] = points
+    return out
+
+
+def draw_series(ax, points, colour, label, success):
+    xs = [p["x"] for p in points]
+    if success:
+        rate = [100.0 * p["rate"] for p in points]
+        err = [[r - 100.0 * p["lo"] for r, p in zip(rate, points)],
+               [100.0 * p["hi"] - r for r, p in zip(rate, points)]]
+        ax.errorbar(xs, rate, yerr=err, fmt="o-", color=colour, capsize=3, label=label)
+        for x, y, p in zip(xs, rate, points):
+            ax.annotate(f"n={p['n']}", (x, y), fontsize=7, textcoords="offset points",
+                        xytext=(3, 3))
+        return
+    span = (max(xs) - min(xs)) if len(xs) > 1 else 1.0
+    for p in points:  # every episode, spread a little sideways so that equal values show
+        k = len(p["values"])
+        ax.plot([p["x"] + (i - (k - 1) / 2) * 0.004 * span for i in range(k)], p["values"], ".",
+                color=colour, alpha=0.5, ms=5)
+    ax.plot(xs, [p["mean"] for p in points], "-", color=colour, lw=1.5, label=label)
+
+
+def plot_sweep(args):
+    """Success rate (with 95% Wilson intervals) or a metric (every episode as a point, the
+    NaN-aware mean as a line) against a swept parameter, one series per condition."""
     rows = sweep_rows(args.sweep_dir)
     if not rows:
         raise SystemExit(f"{args.sweep_dir}: no finished episode in summary.csv")
-    if args.x not in rows[0]:
-        raise SystemExit(f"{args.sweep_dir}: no column {args.x!r} in summary.csv (columns: "
-                         f"{', '.join(rows[0])})")
-    if args.y != "success" and args.y not in rows[0]:
-        raise SystemExit(f"{args.sweep_dir}: no column {args.y!r} in summary.csv")
-    series = {}
-    for r in rows:
-        series.setdefault(r.get("condition", ""), []).append(r)
+    for key in (args.x,) + (() if args.y == "success" else (args.y,)):
+        if key not in rows[0]:
+            raise SystemExit(f"{args.sweep_dir}: no column {key!r} in summary.csv (columns: "
+                             f"{', '.join(rows[0])})")
+    series = sweep_series(rows, args.x, args.y)
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
-    for k, (cond, cond_rows) in enumerate(series.items()):
-        groups = {}
-        for r in cond_rows:
-            groups.setdefault(number(r[args.x]), []).append(r)
-        xs = sorted(x for x in groups if not math.isnan(x))
-        label = cond or None
-        colour = f"C{k}"
-        if args.y == "success":
-            ok = [sum(r["success"] == "True" for r in groups[x]) for x in xs]
-            n = [len(groups[x]) for x in xs]
-            rate = [100.0 * o / m for o, m in zip(ok, n)]
-            ci = [wilson(o, m) for o, m in zip(ok, n)]
-            err = [[r - 100.0 * lo for r, (lo, _) in zip(rate, ci)],
-                   [100.0 * hi - r for r, (_, hi) in zip(rate, ci)]]
-            ax.errorbar(xs, rate, yerr=err, fmt="o-", color=colour, capsize=3, label=label)
-            for x, y, m in zip(xs, rate, n):
-                ax.annotate(f"n={m}", (x, y), fontsize=7, textcoords="offset points",
-                            xytext=(3, 3))
-        else:
-            span = (max(xs) - min(xs)) if len(xs) > 1 else 1.0
-            for x in xs:
-                ys = np.array([number(r[args.y]) for r in groups[x]])
-                jitter = (np.arange(len(ys)) - (len(ys) - 1) / 2) * 0.004 * span
-                ax.plot(x + jitter, ys, ".", color=colour, alpha=0.5, ms=5)
-            means = [np.nanmean([number(r[args.y]) for r in groups[x]])
-                     if any(not math.isnan(number(r[args.y])) for r in groups[x]) else math.nan
-                     for x in xs]
-            ax.plot(xs, means, "-", color=colour, lw=1.5, label=label)
+    for k, (cond, points) in enumerate(series.items()):
+        draw_series(ax, points, f"C{k}", cond or None, args.y == "success")
     ax.set_xlabel(axis_label(args.x))
-    ax.set_ylabel("success rate [%] (95% Wilson interval)" if args.y == "success"
-                  else f"{axis_label(args.y)}: episodes (points), mean (line)")
+    ax.set_ylabel("success rate [%]" if args.y == "success" else axis_label(args.y))
+    ax.set_title("success rate with its 95% Wilson interval, n episodes per point"
+                 if args.y == "success" else "every episode (points) and their mean (line)",
+                 fontsize=9)
     ax.grid(True, alpha=0.3)
     if len(series) > 1:
         ax.legend(title="condition", fontsize=8)
