@@ -77,14 +77,10 @@ import os
 import shlex
 import shutil
 import signal
-import subprocess
 import sys
-import threading
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sweep_runner  # noqa: E402
-import sweep_stats  # noqa: E402
 from sweep_spec import SweepError, episodes, load_sweep  # noqa: E402,F401
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -193,7 +189,7 @@ def finish(out_dir):
 
 def slurm(args):
     eps, lines, pending = prepare(args)
-    script, tasks = sweep_runner.sbatch_script(args, eps, [lines[i] for i in pending])
+    script, tasks = sweep_runner.sbatch_script(args, [lines[i] for i in pending])
     path = os.path.join(args.out, "sweep.sbatch")
     write_atomic(path, script)
     print(f"sweep: wrote {path}: {len(pending)} episodes in {tasks} array tasks", file=sys.stderr)
@@ -272,5 +268,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    threading.current_thread().name = "sweep"
     sys.exit(main(sys.argv[1:]))

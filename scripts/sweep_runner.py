@@ -8,6 +8,7 @@ import json
 import math
 import os
 import re
+import shlex
 import signal
 import subprocess
 import sys
@@ -16,7 +17,7 @@ import threading
 import time
 
 import sweep_stats
-from sweep_spec import SweepError, escape, read_json
+from sweep_spec import SweepError, read_json
 
 PR_SET_PDEATHSIG = 1
 MAX_REPORTED = 10  # validation problems printed in full; the rest are counted
@@ -257,7 +258,7 @@ def run_child(cmd, stdin=None, progress=None):
 
 # --- Slurm ------------------------------------------------------------------------------------
 
-def sbatch_script(args, eps, lines):
+def sbatch_script(args, lines):
     """The job array over `lines` (written to DIR/slurm_jobs.txt); returns (script, tasks)."""
     out = os.path.abspath(args.out)
     jobs_file = os.path.join(out, "slurm_jobs.txt")
@@ -268,9 +269,9 @@ def sbatch_script(args, eps, lines):
     per_task = max(1, math.ceil(n / max(1, args.max_array_size)))
     tasks = max(1, math.ceil(n / per_task))
     os.makedirs(os.path.join(out, "slurm"), exist_ok=True)
-    name = os.path.basename(out) or "sweep"
+    name = re.sub(r"[^A-Za-z0-9_.-]", "_", os.path.basename(out)) or "sweep"
     script = f"""#!/bin/bash
-#SBATCH --job-name=valvesim-{escape(name)}
+#SBATCH --job-name=valvesim-{name}
 #SBATCH --array=0-{tasks - 1}
 #SBATCH --cpus-per-task=1
 #SBATCH --output={out}/slurm/%A_%a.log
@@ -278,7 +279,7 @@ def sbatch_script(args, eps, lines):
 rc=0
 first=$(( SLURM_ARRAY_TASK_ID * {per_task} + 1 ))
 for (( i = first; i < first + {per_task} && i <= {n}; i++ )); do
-  cmd=$(sed -n "${{i}}p" '{jobs_file}')
+  cmd=$(sed -n "${{i}}p" {shlex.quote(jobs_file)})
   bash -c "$cmd" || rc=1
 done
 exit $rc

@@ -41,7 +41,7 @@ add_test(NAME scenarios.shipped_scenarios_match_schema
 set_tests_properties(scenarios.shipped_scenarios_match_schema PROPERTIES LABELS scenarios)
 
 # The sweep and gate scripts (scripts/sweep*.py, scripts/regress*.py), without the executable.
-foreach(_name sweep_spec sweep_stats regress_compare plot_sweep)
+foreach(_name sweep_spec sweep_stats sweep_runner regress_compare plot_sweep)
   add_test(NAME scripts.${_name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/${_name}_test.py)
   set_tests_properties(scripts.${_name} PROPERTIES LABELS scripts)
