@@ -3,7 +3,8 @@
 temporary folder, on ports of their own, runs a small sweep as a Slurm job array through
 `sweep.py slurm --submit --wait`, runs the same sweep with GNU parallel, and checks that the two
 give the same bytes: every episode's outputs (but timing.json) and the aggregated summaries.
-The daemons it started are stopped however the test ends; every wait has a timeout.
+Then it interrupts a `--wait` and checks the job is cancelled and its episodes stop. The daemons
+it started are stopped however the test ends; every wait has a timeout.
 
 Usage: slurm_test.py VALVESIM_BINARY   (exit 77, "skipped", when not root or Slurm is missing)
 """
@@ -175,6 +176,8 @@ class SlurmTest(unittest.TestCase):
                                "horizontal": [40, 80]}}}}}, f)
 
     def tearDown(self):
+        for pid in episode_pids(self.dir):  # only after a failure: episodes we started
+            os.kill(pid, signal.SIGKILL)
         self.tmp.cleanup()
 
     def sweep_cmd(self, *args, env=None, timeout=600):
@@ -190,6 +193,7 @@ class SlurmTest(unittest.TestCase):
                                "--poll-s", "1", env=cluster.env)
             slurm_s = time.monotonic() - t0
             self.assertEqual(r.returncode, 0, r.stderr + cluster.logs())
+            self.interrupting_the_wait_cancels_the_job(cluster)
         self.assertIn("submitted Slurm job", r.stderr)
         self.assertIn("4/4 episodes finished", r.stderr)
         t0 = time.monotonic()
@@ -212,6 +216,46 @@ class SlurmTest(unittest.TestCase):
             table = f.read()
         self.assertIn("| calm | all | 2 | 2 | 0 |", table)
         self.assertIn("| push | all | 2 | 2 | 0 |", table)
+
+
+    def interrupting_the_wait_cancels_the_job(self, cluster):
+        """SIGTERM to `sweep.py slurm --wait` cancels the job: its episodes stop."""
+        out = os.path.join(self.dir, "cancelled")
+        slow = os.path.join(self.dir, "slow.json")
+        with open(slow, "w") as f:  # a few seconds per episode: a 0.2 ms physics step
+            json.dump({"base": os.path.join(ROOT, "scenarios", "nominal.json"), "seeds": [1, 2],
+                       "set": {"camera/mode": "model", "sim/physics_dt_s": 0.0002}}, f)
+        driver = subprocess.Popen([sys.executable, SWEEP, "slurm", slow, "-o", out, "--submit",
+                                   "--wait", "--poll-s", "1", "--binary", BINARY],
+                                  env=cluster.env, stdout=subprocess.PIPE,
+                                  stderr=subprocess.PIPE, text=True)
+        try:
+            wait_until(lambda: len(episode_pids(out)) == 2, 60, "both episodes running")
+            driver.send_signal(signal.SIGTERM)
+            _, err = driver.communicate(timeout=60)
+        finally:
+            if driver.poll() is None:
+                driver.kill()
+        self.assertEqual(driver.returncode, 128 + signal.SIGTERM, err)
+        self.assertIn("interrupted: cancelled Slurm job", err)
+        wait_until(lambda: not episode_pids(out), 60, "the cancelled episodes stopped")
+        r = subprocess.run(["squeue", "-h"], env=cluster.env, capture_output=True, text=True,
+                           timeout=30)
+        self.assertEqual(r.stdout.strip(), "")
+
+
+def episode_pids(marker):
+    """PIDs of the valvesim processes whose command line names `marker` (an output folder)."""
+    pids = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                argv = f.read().split(b"\0")
+        except OSError:
+            continue
+        if argv[0].endswith(b"valvesim") and any(marker.encode() in a for a in argv):
+            pids.append(int(pid))
+    return pids
 
 
 def main():
