@@ -177,18 +177,18 @@ class SweepRunTest(unittest.TestCase):
         self.assertEqual(episode_pids(out), [], "episodes still running after the driver died")
 
     def test_killing_the_driver_stops_its_episodes(self):
-        for sig in (signal.SIGTERM, signal.SIGKILL):
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
             with self.subTest(signal=sig.name):
                 out = os.path.join(self.dir, f"killed_{sig.name}")
                 driver = self.start(self.slow_sweep(4), out)
                 self.wait_running(out, ["ep00000", "ep00001"])
                 driver.send_signal(sig)
                 _, err = driver.communicate(timeout=30)
-                self.assertEqual(driver.returncode, 128 + sig if sig == signal.SIGTERM else -sig,
+                self.assertEqual(driver.returncode, -sig if sig == signal.SIGKILL else 128 + sig,
                                  err)
                 self.assert_episodes_stop(out)
-                if sig == signal.SIGTERM:
-                    self.assertIn("interrupted (SIGTERM)", err)
+                if sig != signal.SIGKILL:
+                    self.assertIn(f"interrupted ({sig.name})", err)
                     self.assertIn("the rest runs with --resume", err)
 
     def test_resume_never_runs_an_episode_that_is_still_running(self):
