@@ -11,9 +11,11 @@
       from (dashed; the model's demonstrations.sources, or --demos) and their mean (black),
       each time-normalised to the model's duration T (the dotted line): the path, and x, y, z,
       roll, pitch, yaw against time, so the behaviour after T shows.
-  plot.py sweep SWEEP_DIR --x KEY [--y success] [-o FILE]
-      A metric (default: the success rate) against a swept parameter, from summary.csv
-      (scripts/sweep.py aggregate), with one point per grid value.
+  plot.py sweep SWEEP_DIR --x KEY [--y success|METRIC] [-o FILE]
+      Against a swept parameter (a column of summary.csv, scripts/sweep.py aggregate), one
+      series per condition: the success rate with its 95% Wilson interval and the episode
+      count, or a metric with every episode as a point and its mean (NaN-aware: episodes
+      without the value are left out) as a line. Axes labelled with the units of the names.
 """
 import argparse
 import csv
@@ -135,32 +137,108 @@ def plot_rollout(args):
     out = args.out or os.path.splitext(args.rollout)[0] + ".png"
     fig.savefig(out, dpi=120)
     print(out)
+UNITS = {"_m": "m", "_deg": "deg", "_s": "s", "_N": "N", "_Ns": "N s", "_rad": "rad",
+         "_m_s": "m/s", "_kg": "kg", "_Nm": "N m"}
+
+
+def axis_label(key):
+    """A JSON pointer or metric name with its unit from the name's suffix."""
+    parts = key.split("/")
+    name = parts[-2] if len(parts) > 1 and parts[-1].isdigit() else parts[-1]  # force_N/1
+    for suffix in sorted(UNITS, key=len, reverse=True):
+        if name.endswith(suffix):
+            return f"{key} [{UNITS[suffix]}]"
+    return key
+
+
+def sweep_rows(sweep_dir):
+    path = os.path.join(sweep_dir, "summary.csv")
+    try:
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise SystemExit(f"{path}: cannot read ({e.strerror}): run scripts/sweep.py aggregate")
+    return [r for r in rows if r.get("status", "finished" if r.get("finished") == "True" else "")
+            == "finished"]
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def sweep_series(rows, x_key, y_key):
+    """Per condition (file order), the points at each distinct x (sorted): for "success" the
+    count, successes, rate and 95% Wilson interval; for a metric the episodes' values and their
+    NaN-aware mean (nan when no episode has the value)."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from sweep_stats import wilson
+
+    series = {}
+    for r in rows:
+        series.setdefault(r.get("condition", ""), {}).setdefault(number(r[x_key]), []).append(r)
+    out = {}
+    for cond, groups in series.items():
+        points = []
+        for x in sorted(x for x in groups if not math.isnan(x)):
+            group = groups[x]
+            if y_key == "success":
+                ok = sum(r["success"] == "True" for r in group)
+                lo, hi = wilson(ok, len(group))
+                points.append({"x": x, "n": len(group), "successes": ok,
+                               "rate": ok / len(group), "lo": lo, "hi": hi})
+            else:
+                values = [number(r[y_key]) for r in group]
+                finite = [v for v in values if not math.isnan(v)]
+                points.append({"x": x, "n": len(group), "values": values,
+                               "mean": sum(finite) / len(finite) if finite else math.nan})
+        out[cond] = points
+    return out
+
+
+def draw_series(ax, points, colour, label, success):
+    xs = [p["x"] for p in points]
+    if success:
+        rate = [100.0 * p["rate"] for p in points]
+        err = [[r - 100.0 * p["lo"] for r, p in zip(rate, points)],
+               [100.0 * p["hi"] - r for r, p in zip(rate, points)]]
+        ax.errorbar(xs, rate, yerr=err, fmt="o-", color=colour, capsize=3, label=label)
+        for x, y, p in zip(xs, rate, points):
+            ax.annotate(f"n={p['n']}", (x, y), fontsize=7, textcoords="offset points",
+                        xytext=(3, 3))
+        return
+    span = (max(xs) - min(xs)) if len(xs) > 1 else 1.0
+    for p in points:  # every episode, spread a little sideways so that equal values show
+        k = len(p["values"])
+        ax.plot([p["x"] + (i - (k - 1) / 2) * 0.004 * span for i in range(k)], p["values"], ".",
+                color=colour, alpha=0.5, ms=5)
+    ax.plot(xs, [p["mean"] for p in points], "-", color=colour, lw=1.5, label=label)
 
 
 def plot_sweep(args):
-    with open(os.path.join(args.sweep_dir, "summary.csv")) as f:
-        rows = [r for r in csv.DictReader(f) if r["finished"] == "True"]
+    """Success rate (with 95% Wilson intervals) or a metric (every episode as a point, the
+    NaN-aware mean as a line) against a swept parameter, one series per condition."""
+    rows = sweep_rows(args.sweep_dir)
     if not rows:
         raise SystemExit(f"{args.sweep_dir}: no finished episode in summary.csv")
-    if args.x not in rows[0]:
-        raise SystemExit(f"{args.sweep_dir}: no column {args.x!r} in summary.csv")
-    groups = {}
-    for r in rows:
-        groups.setdefault(float(r[args.x]), []).append(r)
-    xs = sorted(groups)
-    if args.y == "success":
-        ys = [100.0 * sum(r["success"] == "True" for r in groups[x]) / len(groups[x]) for x in xs]
-        label = "success rate [%]"
-    else:
-        ys = [sum(float(r[args.y]) for r in groups[x] if r[args.y]) / len(groups[x]) for x in xs]
-        label = f"mean {args.y}"
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(xs, ys, "o-")
-    ax.set_xlabel(args.x)
-    ax.set_ylabel(label)
+    for key in (args.x,) + (() if args.y == "success" else (args.y,)):
+        if key not in rows[0]:
+            raise SystemExit(f"{args.sweep_dir}: no column {key!r} in summary.csv (columns: "
+                             f"{', '.join(rows[0])})")
+    series = sweep_series(rows, args.x, args.y)
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for k, (cond, points) in enumerate(series.items()):
+        draw_series(ax, points, f"C{k}", cond or None, args.y == "success")
+    ax.set_xlabel(axis_label(args.x))
+    ax.set_ylabel("success rate [%]" if args.y == "success" else axis_label(args.y))
+    ax.set_title("success rate with its 95% Wilson interval, n episodes per point"
+                 if args.y == "success" else "every episode (points) and their mean (line)",
+                 fontsize=9)
     ax.grid(True, alpha=0.3)
-    for x, y in zip(xs, ys):
-        ax.annotate(f"n={len(groups[x])}", (x, y), fontsize=7, textcoords="offset points", xytext=(3, 3))
+    if len(series) > 1:
+        ax.legend(title="condition", fontsize=8)
     fig.tight_layout()
     out = args.out or os.path.join(args.sweep_dir, "sweep.png")
     fig.savefig(out, dpi=120)
