@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/detect_command.hpp"
 #include "app/learn_command.hpp"
 #include "app/vision_commands.hpp"
 #include "scenarios/scenario_io.hpp"
@@ -60,12 +61,7 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--annotate", render_opts.annotate, "Draw the detection on the frame");
 
   DetectOptions detect_opts;
-  auto* detect_cmd = app.add_subcommand("detect", "Detect the panel and valve angles in an image; "
-                                                  "print JSON");
-  detect_cmd->add_option("image", detect_opts.image, "Image file (PNG, JPEG, ...)")->required();
-  detect_cmd->add_option("--template", detect_opts.template_file, "Panel template PNG");
-  detect_cmd->add_option("--camera", detect_opts.camera_file, "Camera JSON (CameraParams fields)");
-  detect_cmd->add_option("-o,--annotated", detect_opts.annotated_out, "Write the annotated image");
+  auto* detect_cmd = AddDetectSubcommand(&app, &detect_opts);
 
   LearnOptions learn_opts;
   auto* learn_cmd = AddLearnSubcommand(&app, &learn_opts);

@@ -1,8 +1,8 @@
 #pragma once
-// The camera and vision subcommands: `template` (generate the panel face texture), `render`
-// (what the camera sees in a scenario at a time) and `detect` (the vision pipeline on any
-// image file). Each returns an exit code of app/commands.hpp; bad input throws UsageError or
-// ScenarioError naming the file (exit 2).
+// The camera subcommands: `template` (generate the panel face texture) and `render` (what the
+// camera sees in a scenario at a time); `detect` is in app/detect_command.hpp. Each returns an
+// exit code of app/commands.hpp; bad input throws UsageError or ScenarioError naming the file
+// (exit 2).
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
@@ -19,7 +19,7 @@ struct TemplateOptions {
 int TemplateCommand(const TemplateOptions& options, std::ostream& out);
 
 struct RenderOptions {
-  std::filesystem::path scenario;      // required
+  std::filesystem::path scenario;  // required
   std::filesystem::path out_file = "frame.png";
   double at_s = 0.0;                   // simulated time of the frame
   std::vector<std::string> overrides;  // --set path=value
@@ -31,16 +31,5 @@ struct RenderOptions {
 /// tick. Before the first tick, or with camera.mode other than "render", the scene at `at_s`
 /// rendered afresh.
 int RenderCommand(const RenderOptions& options, std::ostream& out);
-
-struct DetectOptions {
-  std::filesystem::path image;          // required: any image file (rendered or a photograph)
-  std::filesystem::path template_file;  // empty: the shipped assets/panel_template.png
-  std::filesystem::path camera_file;    // JSON object with CameraParams fields; empty: the
-                                        // default camera, intrinsics scaled to the image size
-  std::filesystem::path annotated_out;  // optional: write the annotated image here
-};
-/// Runs the vision pipeline (panel pose + valve angles) on an image file and prints the
-/// result as JSON on `out`. Exit 0 whether or not the panel is found (see "detected").
-int DetectCommand(const DetectOptions& options, std::ostream& out);
 
 }  // namespace valvesim

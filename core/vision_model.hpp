@@ -29,7 +29,10 @@ struct VisionParams {
   int ransac_iterations = 2000;
   // --- Pose. ---
   double max_reprojection_rms_px = 2.5;
-  double min_inlier_spread = 0.25;     // inliers' bounding box must cover this fraction of the face
+  // The inliers' bounding box on the template over that of the template's features in view
+  // (vision/detector_checks.hpp): the panel's features span 87 % of its face, so 0.29 is a
+  // quarter of the face when it is all in view.
+  double min_inlier_spread = 0.29;
   double pixel_sigma_floor_px = 0.5;   // lower bound of the per-point noise in the covariance
   double covariance_inflation = 4.0;   // for correlated feature errors (see panel_detector.hpp)
   // --- Valve angles. ---
@@ -79,7 +82,9 @@ struct VisionParams {
     a->Visit("max_reprojection_rms_px", &max_reprojection_rms_px,
              {.doc = "reject a pose whose inlier RMS exceeds this, px", .min = 0.1});
     a->Visit("min_inlier_spread", &min_inlier_spread,
-             {.doc = "inliers' bounding box / face area must reach this", .min = 0.0, .max = 1.0});
+             {.doc = "the inliers' bounding box on the template over that of the template's "
+                     "features in view must reach this",
+              .min = 0.0, .max = 1.0});
     a->Visit("pixel_sigma_floor_px", &pixel_sigma_floor_px,
              {.doc = "covariance: lower bound of the per-point image noise, px", .min = 0.0});
     a->Visit("covariance_inflation", &covariance_inflation,

@@ -27,6 +27,23 @@ valvesim_add_tests(vision valvesim_vision)
 valvesim_add_tests(app valvesim_app)
 valvesim_add_tests(e2e valvesim_app)
 
+# The photograph of the detector's photo tests: matplotlib's sample data (python3-matplotlib),
+# located through matplotlib's own API.
+execute_process(
+  COMMAND /usr/bin/python3 -c
+          "import os, matplotlib.cbook as c; print(os.path.dirname(c.get_sample_data('grace_hopper.jpg', asfileobj=False)))"
+  OUTPUT_VARIABLE VALVESIM_MPL_SAMPLE_DATA OUTPUT_STRIP_TRAILING_WHITESPACE
+  RESULT_VARIABLE _mpl_result ERROR_QUIET)
+if(NOT _mpl_result EQUAL 0 OR NOT EXISTS "${VALVESIM_MPL_SAMPLE_DATA}/grace_hopper.jpg")
+  message(WARNING "matplotlib's sample data (python3-matplotlib) not found: the photo tests fail")
+endif()
+foreach(_target vision_panel_detector_photo_test app_detect_command_test)
+  if(TARGET ${_target})
+    target_compile_definitions(${_target} PRIVATE
+      VALVESIM_MPL_SAMPLE_DATA="${VALVESIM_MPL_SAMPLE_DATA}")
+  endif()
+endforeach()
+
 # The CLI test drives the real executable.
 target_compile_definitions(app_cli_test PRIVATE VALVESIM_CLI="$<TARGET_FILE:valvesim>")
 add_dependencies(app_cli_test valvesim)

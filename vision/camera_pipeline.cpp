@@ -26,7 +26,12 @@ VisionPipeline::VisionPipeline(const CameraParams& camera, const PanelParams& pa
                                const VisionParams& vision, const cv::Mat& template_bgr)
     : opencv_threads_(PinOpenCvThreads(vision.opencv_threads)),
       detector_(camera, panel, vision, template_bgr),
-      valves_(camera, panel, vision) {}
+      valves_(std::in_place, camera, panel, vision) {}
+
+VisionPipeline::VisionPipeline(const CameraParams& camera, const Eigen::Vector2d& face_size_m,
+                               const VisionParams& vision, const cv::Mat& template_bgr)
+    : opencv_threads_(PinOpenCvThreads(vision.opencv_threads)),
+      detector_(camera, face_size_m, vision, template_bgr) {}
 
 std::optional<PanelDetection> VisionPipeline::Analyze(const cv::Mat& image,
                                                       const std::optional<Pose3>& prior_X_CP,
@@ -43,11 +48,21 @@ std::optional<PanelDetection> VisionPipeline::Analyze(const cv::Mat& image,
   }
   if (timer) timer->Lap(VisionStage::kNoise);
   std::optional<PanelDetection> d = detector_.Detect(gray_, prior_X_CP, timer);
-  if (d) {
-    valves_.Estimate(gray_, d->X_CP, &d->valve_angle_rad, occluders);
-  }
+  if (d && valves_) valves_->Estimate(gray_, d->X_CP, &d->valve_angle_rad, occluders);
   if (timer) timer->Lap(VisionStage::kValves);
   return d;
+}
+
+CameraParams DefaultCameraForImage(int cols, int rows) {
+  CameraParams c;
+  const double s = static_cast<double>(cols) / c.width_px;
+  c.fx_px *= s;
+  c.fy_px *= s;
+  c.cx_px = (c.cx_px + 0.5) * s - 0.5;
+  c.cy_px = (c.cy_px + 0.5) * s - 0.5 + 0.5 * (rows - c.height_px * s);
+  c.width_px = cols;
+  c.height_px = rows;
+  return c;
 }
 
 std::vector<Occluder> ArmOccluders(const ArmParams& arm, const CameraParams& camera,

@@ -9,6 +9,7 @@
 // (process-wide); llvmpipe's threads are pinned by the renderer. Same inputs, same outputs.
 #include <opencv2/core.hpp>
 #include <optional>
+#include <string>
 
 #include "core/arm_kinematics.hpp"
 #include "core/detection.hpp"
@@ -24,30 +25,39 @@ namespace valvesim {
 
 class VisionPipeline {
  public:
-  /// `template_bgr`: the panel face texture (vision/panel_template.hpp). Throws
-  /// std::invalid_argument if it is unusable.
+  /// The valve panel: `template_bgr` is its face texture (vision/panel_template.hpp); the
+  /// detection carries the valve angles. Throws std::invalid_argument if it is unusable.
   VisionPipeline(const CameraParams& camera, const PanelParams& panel, const VisionParams& vision,
                  const cv::Mat& template_bgr);
+  /// Any planar object `template_bgr` shows, a face of `face_size_m` (width, height, m): the
+  /// pose only, valve_angle_rad left empty (no valve layout is known). Throws as above.
+  VisionPipeline(const CameraParams& camera, const Eigen::Vector2d& face_size_m,
+                 const VisionParams& vision, const cv::Mat& template_bgr);
 
   /// `image`: BGR, BGRA or grey, camera.width_px x camera.height_px (throws std::invalid_argument
   /// otherwise). `prior_X_CP`: predicted panel pose for tracking (e.g. the EKF's), or nullopt.
-  /// Returns the detection with valve_angle_rad filled, or nullopt if the panel is not seen.
-  /// `occluders`: the robot's own parts in front of the camera (ArmOccluders), whose valves are
-  /// left unknown.
+  /// Returns the detection, with valve_angle_rad filled for the panel, or nullopt if it is not
+  /// seen (detector().diagnostics() says why). `occluders`: the robot's own parts in front of
+  /// the camera (ArmOccluders), whose valves are left unknown.
   std::optional<PanelDetection> Analyze(const cv::Mat& image,
                                         const std::optional<Pose3>& prior_X_CP,
                                         StageTimer* timer = nullptr,
                                         const std::vector<Occluder>& occluders = {});
 
   const PanelDetector& detector() const { return detector_; }
-  const ValveAngleEstimator& valves() const { return valves_; }
+  bool measures_valves() const { return valves_.has_value(); }
 
  private:
   int opencv_threads_;  // pinned before the detector computes the template's features
   PanelDetector detector_;
-  ValveAngleEstimator valves_;
+  std::optional<ValveAngleEstimator> valves_;  // the panel's; none for another template
   cv::Mat gray_;
 };
+
+/// The default camera (CameraParams{}) with its intrinsics scaled to an image of cols x rows
+/// px (same field of view across the width, square-ish pixels kept, principal point at the
+/// centre): the camera for an image of unknown origin, e.g. a photograph.
+CameraParams DefaultCameraForImage(int cols, int rows);
 
 /// The arm's links and jaws in the camera frame, as spheres along the chain from the elbow to
 /// the jaws, from the joint angles alone (the encoders): what a robot's self-filter masks.
@@ -73,6 +83,8 @@ class CameraPipeline {
   /// buffer on the first call after Process when there is no noise).
   const cv::Mat& frame();
   const DetectorDiagnostics& diagnostics() const { return vision_.detector().diagnostics(); }
+  /// Why the last frame gave no detection (DescribeCheck), "detected" if it gave one.
+  std::string MissReason() const { return DescribeCheck(diagnostics().outcome); }
   Renderer& renderer() { return renderer_; }
 
  private:

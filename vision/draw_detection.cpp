@@ -1,5 +1,6 @@
 #include "vision/draw_detection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
@@ -20,10 +21,29 @@ void Status(cv::Mat* img, const std::string& text, const cv::Scalar& colour) {
   cv::putText(*img, text, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1, cv::LINE_AA);
 }
 
-}  // namespace
+void DrawValves(cv::Mat* img, const PanelDetection& d, const CameraParams& camera,
+                const PanelParams& panel) {
+  for (std::size_t k = 0; k < panel.valves.size(); ++k) {
+    const Eigen::Vector2d c = panel.valves[k].position_P_m;
+    const double z = -panel.stem_length_m;
+    const std::optional<double> angle =
+        k < d.valve_angle_rad.size() ? d.valve_angle_rad[k] : std::nullopt;
+    const double r = panel.crossbar_length_m / 2;
+    if (angle) {
+      const Vec3 u(std::cos(*angle) * r, std::sin(*angle) * r, 0.0);
+      cv::line(*img, Project(camera, d.X_CP, Vec3(c.x(), c.y(), z) - u),
+               Project(camera, d.X_CP, Vec3(c.x(), c.y(), z) + u), cv::Scalar(0, 255, 255), 2,
+               cv::LINE_AA);
+    } else {
+      const cv::Point p = Project(camera, d.X_CP, Vec3(c.x(), c.y(), z));
+      cv::drawMarker(*img, p, cv::Scalar(160, 160, 160), cv::MARKER_TILTED_CROSS, 10, 2);
+    }
+  }
+}
 
-cv::Mat DrawDetection(const cv::Mat& frame, const std::optional<PanelDetection>& detection,
-                      const CameraParams& camera, const PanelParams& panel) {
+cv::Mat Draw(const cv::Mat& frame, const std::optional<PanelDetection>& detection,
+             const CameraParams& camera, const Eigen::Vector2d& face_size_m,
+             const PanelParams* panel) {
   cv::Mat img;
   if (frame.channels() == 1) {
     cv::cvtColor(frame, img, cv::COLOR_GRAY2BGR);
@@ -31,39 +51,38 @@ cv::Mat DrawDetection(const cv::Mat& frame, const std::optional<PanelDetection>&
     img = frame.clone();
   }
   if (!detection) {
-    Status(&img, "no panel", cv::Scalar(0, 0, 255));
+    Status(&img, panel ? "no panel" : "not found", cv::Scalar(0, 0, 255));
     return img;
   }
   const Pose3& X = detection->X_CP;
-  const double w = panel.width_m / 2, h = panel.height_m / 2;
-  const std::vector<cv::Point> outline = {Project(camera, X, {-w, -h, 0}), Project(camera, X, {w, -h, 0}),
-                                          Project(camera, X, {w, h, 0}), Project(camera, X, {-w, h, 0})};
+  const double w = face_size_m.x() / 2, h = face_size_m.y() / 2;
+  const std::vector<cv::Point> outline = {
+      Project(camera, X, {-w, -h, 0}), Project(camera, X, {w, -h, 0}),
+      Project(camera, X, {w, h, 0}), Project(camera, X, {-w, h, 0})};
   cv::polylines(img, outline, true, cv::Scalar(0, 255, 0), 2, cv::LINE_AA);
   const cv::Point o = Project(camera, X, Vec3::Zero());
-  const double a = 0.1;
+  const double a = 0.2 * std::min(face_size_m.x(), face_size_m.y());  // 0.1 m on the panel
   cv::line(img, o, Project(camera, X, {a, 0, 0}), cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
   cv::line(img, o, Project(camera, X, {0, a, 0}), cv::Scalar(0, 255, 0), 2, cv::LINE_AA);
   cv::line(img, o, Project(camera, X, {0, 0, -a}), cv::Scalar(255, 0, 0), 2, cv::LINE_AA);
-  for (std::size_t k = 0; k < panel.valves.size(); ++k) {
-    const Eigen::Vector2d c = panel.valves[k].position_P_m;
-    const double z = -panel.stem_length_m;
-    const std::optional<double> angle =
-        k < detection->valve_angle_rad.size() ? detection->valve_angle_rad[k] : std::nullopt;
-    const double r = panel.crossbar_length_m / 2;
-    if (angle) {
-      const Vec3 u(std::cos(*angle) * r, std::sin(*angle) * r, 0.0);
-      cv::line(img, Project(camera, X, Vec3(c.x(), c.y(), z) - u),
-               Project(camera, X, Vec3(c.x(), c.y(), z) + u), cv::Scalar(0, 255, 255), 2, cv::LINE_AA);
-    } else {
-      const cv::Point p = Project(camera, X, Vec3(c.x(), c.y(), z));
-      cv::drawMarker(img, p, cv::Scalar(160, 160, 160), cv::MARKER_TILTED_CROSS, 10, 2);
-    }
-  }
+  if (panel) DrawValves(&img, *detection, camera, *panel);
   char text[160];
-  std::snprintf(text, sizeof text, "panel: %d inliers, rms %.2f px, %.2f m", detection->inliers,
-                detection->reprojection_rms_px, X.translation().norm());
+  std::snprintf(text, sizeof text, "%s: %d inliers, rms %.2f px, %.2f m", panel ? "panel" : "found",
+                detection->inliers, detection->reprojection_rms_px, X.translation().norm());
   Status(&img, text, cv::Scalar(0, 255, 0));
   return img;
+}
+
+}  // namespace
+
+cv::Mat DrawDetection(const cv::Mat& frame, const std::optional<PanelDetection>& detection,
+                      const CameraParams& camera, const PanelParams& panel) {
+  return Draw(frame, detection, camera, Eigen::Vector2d(panel.width_m, panel.height_m), &panel);
+}
+
+cv::Mat DrawDetection(const cv::Mat& frame, const std::optional<PanelDetection>& detection,
+                      const CameraParams& camera, const Eigen::Vector2d& face_size_m) {
+  return Draw(frame, detection, camera, face_size_m, nullptr);
 }
 
 }  // namespace valvesim

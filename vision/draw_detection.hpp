@@ -3,9 +3,8 @@
 // outline and axes (x_P red, y_P green, z_P blue from the face centre), each valve's measured
 // handle angle drawn on its cross-bar plane (yellow; grey cross when unknown), and a status
 // line (inliers, reprojection RMS, distance), or "no panel" when nothing was detected.
-#include <optional>
-
 #include <opencv2/core.hpp>
+#include <optional>
 
 #include "core/camera_model.hpp"
 #include "core/detection.hpp"
@@ -16,5 +15,10 @@ namespace valvesim {
 /// `frame`: BGR or grey 8-bit; returns a new BGR image of the same size.
 cv::Mat DrawDetection(const cv::Mat& frame, const std::optional<PanelDetection>& detection,
                       const CameraParams& camera, const PanelParams& panel);
+
+/// The same for any planar template of `face_size_m` (width, height, m): outline, axes and
+/// status line ("not found" when nothing was detected), no valves.
+cv::Mat DrawDetection(const cv::Mat& frame, const std::optional<PanelDetection>& detection,
+                      const CameraParams& camera, const Eigen::Vector2d& face_size_m);
 
 }  // namespace valvesim

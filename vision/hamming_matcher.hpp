@@ -3,12 +3,11 @@
 // Lowe's ratio test, either against every template descriptor (acquisition) or only against
 // those whose panel position lies near a predicted one (tracking, "guided" matching).
 // Deterministic: ties go to the lower template index. No allocation after Reserve/first use.
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
-#include <vector>
-
-#include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace valvesim {
 
@@ -41,6 +40,7 @@ class HammingMatcher {
 
   std::size_t size() const { return train_.size(); }
   const Eigen::Vector2d& train_xy_P_m(int i) const { return xy_[static_cast<std::size_t>(i)]; }
+  const std::vector<Eigen::Vector2d>& train_xy_P_m() const { return xy_; }
 
  private:
   std::vector<Descriptor256> train_;

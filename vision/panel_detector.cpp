@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -13,6 +14,15 @@ namespace {
 
 constexpr int kTemplatePad = 32;  // so ORB's edge threshold keeps features near the face edge
 constexpr double kGuidedGridCell_m = 0.04;  // the matcher's grid on the face, for guided search
+// An acquisition whose template region holds under this share of the frame's keypoints is
+// searched again in that region alone: the frame's ORB budget went mostly elsewhere (a
+// photographed object in its scene: 35-80 %; the rendered panel on open water: 85-100 %).
+constexpr double kRefineBelowKeypointShare = 0.8;
+constexpr int kRefineTiles = 3;             // the refining search's ORB, per tile of a 3 x 3 grid
+constexpr int kRefineClusteredInliers = 2;  // x vision.min_inliers, to refine a clustered one
+// The refined homography must explain this share of the acquisition's inliers (within the
+// RANSAC threshold): a search around a wrong pose can pair similar features near it.
+constexpr double kMinAgreement = 0.8;
 
 cv::Ptr<cv::ORB> MakeOrb(int features, const VisionParams& v, int levels) {
   return cv::ORB::create(features, static_cast<float>(v.orb_scale_factor), levels, 31, 0, 2,
@@ -40,65 +50,87 @@ struct DetectorTemplate {
   std::vector<Eigen::Vector2d> xy_P_m;
 };
 
-DetectorTemplate BuildTemplate(const CameraParams& camera, const PanelParams& panel,
+DetectorTemplate BuildTemplate(const CameraParams& camera, const Eigen::Vector2d& face_size_m,
                                const VisionParams& v, const cv::Mat& template_img) {
-  if (template_img.empty()) throw std::invalid_argument("panel template image is empty");
+  if (template_img.empty()) throw std::invalid_argument("the template image is empty");
   const cv::Mat g = Gray(template_img);
-  const double width_px = camera.fx_px * panel.width_m / v.template_distance_m;
+  const double width_px = camera.fx_px * face_size_m.x() / v.template_distance_m;
   const double s = width_px / g.cols;
   cv::Mat scaled;
-  cv::resize(g, scaled, cv::Size(), s, s, s < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
-  cv::Mat padded;
-  cv::copyMakeBorder(scaled, padded, kTemplatePad, kTemplatePad, kTemplatePad, kTemplatePad,
-                     cv::BORDER_CONSTANT, cv::Scalar(70));
-  std::vector<cv::KeyPoint> kps;
-  cv::Mat desc;
-  MakeOrb(v.template_features, v, v.template_levels)
-      ->detectAndCompute(padded, cv::noArray(), kps, desc);
+  if (std::lround(s * g.cols) >= 1 && std::lround(s * g.rows) >= 1) {
+    cv::resize(g, scaled, cv::Size(), s, s, s < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  }
   DetectorTemplate t;
-  std::vector<Descriptor256> all;
-  PackDescriptors(desc, &all);
-  for (std::size_t i = 0; i < kps.size(); ++i) {
-    const cv::Point2d uv(kps[i].pt.x - kTemplatePad, kps[i].pt.y - kTemplatePad);
-    const Eigen::Vector2d xy = PanelPointFromTemplatePixel(panel, scaled.size(), uv);
-    if (std::abs(xy.x()) > panel.width_m / 2 || std::abs(xy.y()) > panel.height_m / 2) continue;
-    t.descriptors.push_back(all[i]);
-    t.xy_P_m.push_back(xy);
+  if (!scaled.empty()) {
+    cv::Mat padded;
+    cv::copyMakeBorder(scaled, padded, kTemplatePad, kTemplatePad, kTemplatePad, kTemplatePad,
+                       cv::BORDER_CONSTANT, cv::Scalar(70));
+    std::vector<cv::KeyPoint> kps;
+    cv::Mat desc;
+    MakeOrb(v.template_features, v, v.template_levels)
+        ->detectAndCompute(padded, cv::noArray(), kps, desc);
+    std::vector<Descriptor256> all;
+    PackDescriptors(desc, &all);
+    const double w = face_size_m.x() / 2, h = face_size_m.y() / 2;
+    for (std::size_t i = 0; i < kps.size(); ++i) {
+      const cv::Point2d uv(kps[i].pt.x - kTemplatePad, kps[i].pt.y - kTemplatePad);
+      const Eigen::Vector2d xy = FacePointFromTemplatePixel(face_size_m, scaled.size(), uv);
+      if (std::abs(xy.x()) > w || std::abs(xy.y()) > h) continue;
+      t.descriptors.push_back(all[i]);
+      t.xy_P_m.push_back(xy);
+    }
   }
   if (t.descriptors.size() < 20) {
-    throw std::invalid_argument("panel template has too few ORB features (" +
-                                std::to_string(t.descriptors.size()) + ")");
+    char what[320];
+    std::snprintf(what, sizeof what,
+                  "the template has too few ORB features: %zu (20 needed) once resampled to %d x "
+                  "%d px, its apparent size %.3f m wide at vision.template_distance_m = %.2f m "
+                  "with this camera (fx %.1f px); a larger image or template, or a closer "
+                  "template_distance_m, gives more",
+                  t.descriptors.size(), scaled.cols, scaled.rows, face_size_m.x(),
+                  v.template_distance_m, camera.fx_px);
+    throw std::invalid_argument(what);
   }
   return t;
 }
 
-HammingMatcher MakeMatcher(const CameraParams& c, const PanelParams& p, const VisionParams& v,
-                           const cv::Mat& img) {
-  DetectorTemplate t = BuildTemplate(c, p, v, img);
+HammingMatcher MakeMatcher(const CameraParams& c, const Eigen::Vector2d& face_size_m,
+                           const VisionParams& v, const cv::Mat& img) {
+  DetectorTemplate t = BuildTemplate(c, face_size_m, v, img);
   return HammingMatcher(std::move(t.descriptors), std::move(t.xy_P_m), kGuidedGridCell_m);
 }
 
-double Cross(const cv::Point2d& a, const cv::Point2d& b, const cv::Point2d& c) {
-  return (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+Eigen::Matrix3d ToEigen(const cv::Mat& H) {
+  Eigen::Matrix3d M;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) M(r, c) = H.at<double>(r, c);
+  }
+  return M;
 }
 
 }  // namespace
 
-PanelDetector::PanelDetector(const CameraParams& camera, const PanelParams& panel,
+PanelDetector::PanelDetector(const CameraParams& camera, const Eigen::Vector2d& face_size_m,
                              const VisionParams& vision, const cv::Mat& template_bgr)
     : camera_(camera),
-      panel_(panel),
+      face_size_m_(face_size_m),
       vision_(vision),
       frame_orb_(MakeOrb(vision.frame_features, vision, vision.frame_levels)),
       tracking_orb_(MakeOrb(vision.frame_features, vision, vision.tracking_levels)),
-      matcher_(MakeMatcher(camera, panel, vision, template_bgr)) {
+      refine_orb_(MakeOrb(std::max(1, vision.frame_features / (kRefineTiles * kRefineTiles)),
+                          vision, vision.frame_levels)),
+      matcher_(MakeMatcher(camera, face_size_m, vision, template_bgr)) {
   K_ = (cv::Mat_<double>(3, 3) << camera.fx_px, 0, camera.cx_px, 0, camera.fy_px, camera.cy_px, 0,
         0, 1);
 }
 
+PanelDetector::PanelDetector(const CameraParams& camera, const PanelParams& panel,
+                             const VisionParams& vision, const cv::Mat& template_bgr)
+    : PanelDetector(camera, Eigen::Vector2d(panel.width_m, panel.height_m), vision, template_bgr) {}
+
 std::vector<cv::Point2d> PanelDetector::ProjectFaceCorners(const Pose3& X_CP, double grow) const {
-  const double w = panel_.width_m / 2 * (1.0 + grow);
-  const double h = panel_.height_m / 2 * (1.0 + grow);
+  const double w = face_size_m_.x() / 2 * (1.0 + grow);
+  const double h = face_size_m_.y() / 2 * (1.0 + grow);
   std::vector<cv::Point2d> out;
   for (const Vec3& p_P : {Vec3(-w, -h, 0), Vec3(w, -h, 0), Vec3(w, h, 0), Vec3(-w, h, 0)}) {
     const Vec3 p_C = X_CP * p_P;
@@ -120,33 +152,78 @@ std::optional<PanelDetection> PanelDetector::Detect(const cv::Mat& gray,
   diag_ = DetectorDiagnostics{};
   if (prior_X_CP) {
     diag_.used_prior = true;
-    auto tracked = Attempt(gray, prior_X_CP, timer);
+    auto tracked = Attempt(gray, prior_X_CP, Search::kTrack, timer);
     if (tracked) {
       diag_.tracked = true;
       return tracked;
     }
   }
-  return Attempt(gray, std::nullopt, timer);
+  std::optional<PanelDetection> found = Attempt(gray, std::nullopt, Search::kAcquire, timer);
+  if (!search_around_) return found;
+  // The acquisition's inliers clustered on part of the template, or the frame's features went
+  // mostly elsewhere: search again around the pose it gave, with ORB in that region only.
+  const DetectorDiagnostics first = diag_;
+  const Pose3 around = *search_around_;
+  KeepAcquisitionInliers();
+  std::optional<PanelDetection> refined = Attempt(gray, around, Search::kRefine, timer);
+  const double agree = refined ? AgreementWithAcquisition(diag_.H_image_P) : 0.0;
+  if (refined && agree >= kMinAgreement && (!found || diag_.inlier_spread >= first.inlier_spread)) {
+    diag_.refined = true;
+    return refined;
+  }
+  diag_ = first;  // the acquisition's result and reason stand
+  return found;
+}
+
+void PanelDetector::KeepAcquisitionInliers() {
+  acquired_P_.clear();
+  acquired_px_.clear();
+  for (std::size_t i = 0; i < src_P_.size(); ++i) {
+    if (!inlier_mask_[i]) continue;
+    acquired_P_.push_back(src_P_[i]);
+    acquired_px_.push_back(dst_px_[i]);
+  }
+}
+
+double PanelDetector::AgreementWithAcquisition(const Eigen::Matrix3d& H_image_P) const {
+  const double t2 = vision_.ransac_threshold_px * vision_.ransac_threshold_px;
+  int agree = 0;
+  for (std::size_t i = 0; i < acquired_P_.size(); ++i) {
+    const Vec3 q = H_image_P * Vec3(acquired_P_[i].x, acquired_P_[i].y, 1.0);
+    if (q.z() <= 0.0) continue;
+    const double du = q.x() / q.z() - acquired_px_[i].x, dv = q.y() / q.z() - acquired_px_[i].y;
+    agree += du * du + dv * dv <= t2 ? 1 : 0;
+  }
+  return acquired_P_.empty() ? 0.0 : static_cast<double>(agree) / acquired_P_.size();
 }
 
 std::optional<PanelDetection> PanelDetector::Attempt(const cv::Mat& gray,
                                                      const std::optional<Pose3>& prior,
-                                                     StageTimer* timer) {
+                                                     Search search, StageTimer* timer) {
+  search_around_.reset();
   const cv::Rect full(0, 0, gray.cols, gray.rows);
   cv::Rect roi = full;
   if (prior) {
     const std::vector<cv::Point2d> c = ProjectFaceCorners(*prior, vision_.roi_margin);
-    if (c.empty()) return std::nullopt;
+    if (c.empty()) return Reject(DetectorCheck::kPredictedInView, 0.0, kMinPredictedSide_px);
     std::vector<cv::Point2f> cf(c.begin(), c.end());
     roi = cv::boundingRect(cf) & full;
-    if (roi.width < 32 || roi.height < 32) {
-      diag_.reason = "predicted panel out of view";
-      return std::nullopt;
+    if (roi.width < kMinPredictedSide_px || roi.height < kMinPredictedSide_px) {
+      return Reject(DetectorCheck::kPredictedInView, std::min(roi.width, roi.height),
+                    kMinPredictedSide_px);
     }
   }
   diag_.roi = roi;
-  ExtractFrameFeatures(gray, roi, prior.has_value());
+  ExtractFrameFeatures(gray, roi, search);
   if (timer) timer->Lap(VisionStage::kOrb);
+  MatchFrameFeatures(prior);
+  if (timer) timer->Lap(VisionStage::kMatching);
+  std::optional<PanelDetection> result = FitAndVerify(roi, search);
+  if (timer) timer->Lap(VisionStage::kPose);
+  return result;
+}
+
+void PanelDetector::MatchFrameFeatures(const std::optional<Pose3>& prior) {
   PackDescriptors(descriptors_, &packed_);
   if (prior) {
     const Eigen::Matrix3d Hinv = FaceHomography(camera_.K(), *prior).inverse();
@@ -165,30 +242,97 @@ std::optional<PanelDetection> PanelDetector::Attempt(const cv::Mat& gray,
     matcher_.MatchAll(packed_, vision_.ratio, vision_.max_hamming, &matches_);
   }
   diag_.matches = static_cast<int>(matches_.size());
-  if (timer) timer->Lap(VisionStage::kMatching);
-  std::optional<PanelDetection> result;
-  cv::Mat H;
-  if (diag_.matches < vision_.min_inliers) {
-    diag_.reason = "too few matches";
-  } else if (FitHomography(&H)) {
-    if (PlausibleHomography(H)) {
-      result = EstimatePose(H);
-    } else {
-      diag_.reason = "implausible homography";
-    }
-  }
-  if (timer) timer->Lap(VisionStage::kPose);
-  return result;
 }
 
-void PanelDetector::ExtractFrameFeatures(const cv::Mat& gray, const cv::Rect& roi, bool tracking) {
+std::optional<PanelDetection> PanelDetector::FitAndVerify(const cv::Rect& roi, Search search) {
+  if (diag_.matches < vision_.min_inliers) {
+    return Reject(DetectorCheck::kMatches, diag_.matches, vision_.min_inliers);
+  }
+  cv::Mat H;
+  if (!FitHomography(&H)) return std::nullopt;
+  const Eigen::Matrix3d H_image_P = ToEigen(H);
+  diag_.outcome = CheckHomography(H_image_P, src_P_, inlier_mask_, matcher_.train_xy_P_m(), roi,
+                                  face_size_m_, vision_.min_inlier_spread, &diag_.inlier_spread);
+  const CheckOutcome checks = diag_.outcome;
+  const bool clustered = checks.check == DetectorCheck::kInlierSpread;
+  if (!checks.passed() && !(clustered && search == Search::kAcquire)) return std::nullopt;
+  std::optional<PanelDetection> d = EstimatePose(H);
+  // Refine a clustered acquisition only on strong evidence: a few dozen clustered inliers are
+  // as likely a coincidence (repeated texture, the robot's own parts), and a search around a
+  // wrong pose pairs similar features near it.
+  const bool strong = diag_.inliers >= kRefineClusteredInliers * vision_.min_inliers;
+  if (search == Search::kAcquire && d &&
+      (clustered ? strong : KeypointShare(H_image_P) < kRefineBelowKeypointShare)) {
+    search_around_ = d->X_CP;
+  }
+  if (clustered) return Reject(checks.check, checks.measured, checks.threshold);
+  if (d) diag_.H_image_P = H_image_P;
+  return d;
+}
+
+double PanelDetector::KeypointShare(const Eigen::Matrix3d& H_image_P) const {
+  const Eigen::Matrix3d H_P_image = H_image_P.inverse();
+  const double w = face_size_m_.x() / 2, h = face_size_m_.y() / 2;
+  int on_face = 0;
+  for (const cv::KeyPoint& k : keypoints_) {
+    const Vec3 q = H_P_image * Vec3(k.pt.x, k.pt.y, 1.0);
+    if (q.z() > 0.0 && std::abs(q.x()) < w * q.z() && std::abs(q.y()) < h * q.z()) ++on_face;
+  }
+  return keypoints_.empty() ? 1.0 : static_cast<double>(on_face) / keypoints_.size();
+}
+
+std::optional<PanelDetection> PanelDetector::Reject(DetectorCheck check, double measured,
+                                                    double threshold) {
+  diag_.outcome = {check, measured, threshold};
+  return std::nullopt;
+}
+
+void PanelDetector::ExtractFrameFeatures(const cv::Mat& gray, const cv::Rect& roi, Search search) {
+  if (search == Search::kRefine) return ExtractTiledFeatures(gray, roi);
   // With a prior the guided search pairs features by position, and the template's own pyramid
   // covers the panel's scale: the frame's full-resolution level is enough (half the cost).
-  (tracking ? tracking_orb_ : frame_orb_)->detectAndCompute(gray(roi), cv::noArray(), keypoints_, descriptors_);
+  (search == Search::kTrack ? tracking_orb_ : frame_orb_)
+      ->detectAndCompute(gray(roi), cv::noArray(), keypoints_, descriptors_);
   for (auto& k : keypoints_) {
     k.pt.x += static_cast<float>(roi.x);
     k.pt.y += static_cast<float>(roi.y);
   }
+  diag_.keypoints = static_cast<int>(keypoints_.size());
+}
+
+void PanelDetector::ExtractTiledFeatures(const cv::Mat& gray, const cv::Rect& roi) {
+  // ORB keeps the strongest corners, which crowd onto the most textured part of an object:
+  // an equal share per tile of the region spreads them over all of it. Each tile is searched
+  // with a margin (ORB's edge at the coarsest level) and keeps the keypoints of its own core.
+  const int margin = static_cast<int>(
+      std::ceil(31.0 * std::pow(vision_.orb_scale_factor, vision_.frame_levels - 1)));
+  const cv::Rect full(0, 0, gray.cols, gray.rows);
+  keypoints_.clear();
+  cv::Mat rows;
+  std::vector<cv::KeyPoint> tile_kps;
+  cv::Mat tile_desc;
+  for (int ty = 0; ty < kRefineTiles; ++ty) {
+    for (int tx = 0; tx < kRefineTiles; ++tx) {
+      const int x0 = roi.x + roi.width * tx / kRefineTiles;
+      const int x1 = roi.x + roi.width * (tx + 1) / kRefineTiles;
+      const int y0 = roi.y + roi.height * ty / kRefineTiles;
+      const int y1 = roi.y + roi.height * (ty + 1) / kRefineTiles;
+      const cv::Rect core(x0, y0, x1 - x0, y1 - y0);
+      const cv::Rect search(
+          cv::Rect(x0 - margin, y0 - margin, core.width + 2 * margin, core.height + 2 * margin) &
+          full);
+      refine_orb_->detectAndCompute(gray(search), cv::noArray(), tile_kps, tile_desc);
+      for (std::size_t i = 0; i < tile_kps.size(); ++i) {
+        cv::KeyPoint k = tile_kps[i];
+        k.pt.x += static_cast<float>(search.x);
+        k.pt.y += static_cast<float>(search.y);
+        if (!core.contains(cv::Point(static_cast<int>(k.pt.x), static_cast<int>(k.pt.y)))) continue;
+        keypoints_.push_back(k);
+        rows.push_back(tile_desc.row(static_cast<int>(i)));
+      }
+    }
+  }
+  descriptors_ = rows;
   diag_.keypoints = static_cast<int>(keypoints_.size());
 }
 
@@ -204,46 +348,10 @@ bool PanelDetector::FitHomography(cv::Mat* H) {
                           vision_.ransac_iterations, 0.995);
   diag_.inliers = H->empty() ? 0 : cv::countNonZero(inlier_mask_);
   if (diag_.inliers < vision_.min_inliers) {
-    diag_.reason = "too few homography inliers";
+    Reject(DetectorCheck::kInliers, diag_.inliers, vision_.min_inliers);
     return false;
   }
   return true;
-}
-
-bool PanelDetector::PlausibleHomography(const cv::Mat& H) const {
-  const double w = panel_.width_m / 2;
-  const double h = panel_.height_m / 2;
-  std::vector<cv::Point2d> q(4);
-  const std::array<cv::Point2d, 4> face = {cv::Point2d(-w, -h), cv::Point2d(w, -h),
-                                           cv::Point2d(w, h), cv::Point2d(-w, h)};
-  for (int i = 0; i < 4; ++i) {
-    const cv::Mat p = H * (cv::Mat_<double>(3, 1) << face[i].x, face[i].y, 1.0);
-    if (p.at<double>(2) <= 0.0) return false;  // behind the camera
-    q[i] = {p.at<double>(0) / p.at<double>(2), p.at<double>(1) / p.at<double>(2)};
-  }
-  // Convex and not mirrored: every turn has the sign of the face's own (x right, y down).
-  for (int i = 0; i < 4; ++i) {
-    if (Cross(q[i], q[(i + 1) % 4], q[(i + 2) % 4]) <= 0.0) return false;
-  }
-  const double area = std::abs(cv::contourArea(std::vector<cv::Point2f>(q.begin(), q.end())));
-  const double image_area = double(camera_.width_px) * camera_.height_px;
-  if (area < 300.0 || area > 6.0 * image_area) return false;
-  for (int i = 0; i < 2; ++i) {  // opposite sides of similar length (bounded perspective)
-    const double a = cv::norm(q[i + 1] - q[i]);
-    const double b = cv::norm(q[(i + 3) % 4] - q[(i + 2) % 4]);
-    if (a < 4.0 || b < 4.0 || a / b > 3.0 || b / a > 3.0) return false;
-  }
-  // The inliers must spread over the face, not sit in one corner.
-  cv::Point2f lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
-  for (std::size_t i = 0; i < src_P_.size(); ++i) {
-    if (!inlier_mask_[i]) continue;
-    lo.x = std::min(lo.x, src_P_[i].x);
-    lo.y = std::min(lo.y, src_P_[i].y);
-    hi.x = std::max(hi.x, src_P_[i].x);
-    hi.y = std::max(hi.y, src_P_[i].y);
-  }
-  const double spread = double(hi.x - lo.x) * (hi.y - lo.y) / (panel_.width_m * panel_.height_m);
-  return spread >= vision_.min_inlier_spread;
 }
 
 }  // namespace valvesim

@@ -1,5 +1,6 @@
 // PanelDetector's pose stage (homography corners -> IPPE -> Gauss-Newton on the inliers) and the
 // pose covariance; see panel_detector.hpp.
+#include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 
@@ -23,8 +24,8 @@ Pose3 PoseFromRt(const cv::Mat& rvec, const cv::Mat& tvec) {
 std::optional<PanelDetection> PanelDetector::EstimatePose(const cv::Mat& H) {
   // 1. IPPE on the four face corners mapped by the homography: both solutions, and the one
   //    that explains the inliers better.
-  const double w = panel_.width_m / 2;
-  const double h = panel_.height_m / 2;
+  const double w = face_size_m_.x() / 2;
+  const double h = face_size_m_.y() / 2;
   const std::vector<cv::Point3d> corners_P = {{-w, -h, 0}, {w, -h, 0}, {w, h, 0}, {-w, h, 0}};
   std::vector<cv::Point2d> corners_px;
   cv::perspectiveTransform(std::vector<cv::Point2d>{{-w, -h}, {w, -h}, {w, h}, {-w, h}}, corners_px,
@@ -39,10 +40,7 @@ std::optional<PanelDetection> PanelDetector::EstimatePose(const cv::Mat& H) {
   std::vector<cv::Mat> rvecs, tvecs;
   cv::solvePnPGeneric(corners_P, corners_px, K_, cv::noArray(), rvecs, tvecs, false,
                       cv::SOLVEPNP_IPPE);
-  if (rvecs.empty()) {
-    diag_.reason = "PnP failed";
-    return std::nullopt;
-  }
+  if (rvecs.empty()) return Reject(DetectorCheck::kPnp);
   Pose3 X_CP0 = Pose3::Identity();
   double best_cost = 1e300;
   for (std::size_t i = 0; i < rvecs.size(); ++i) {
@@ -57,23 +55,22 @@ std::optional<PanelDetection> PanelDetector::EstimatePose(const cv::Mat& H) {
   PanelDetection d;
   d.X_CP = RefinePose(X_CP0, camera_, object_, image_);
   const Vec3 p_CP_C = d.X_CP.translation();
-  if (p_CP_C.z() < camera_.near_m || p_CP_C.norm() > camera_.far_m) {
-    diag_.reason = "pose out of range";
-    return std::nullopt;
-  }
-  if (d.X_CP.linear().col(2).dot(p_CP_C) <= 0.0) {  // z_P points away from the camera
-    diag_.reason = "panel seen from behind";
-    return std::nullopt;
+  if (p_CP_C.z() < camera_.near_m) return Reject(DetectorCheck::kNear, p_CP_C.z(), camera_.near_m);
+  if (p_CP_C.norm() > camera_.far_m)
+    return Reject(DetectorCheck::kFar, p_CP_C.norm(), camera_.far_m);
+  // z_P (into the face) must point along the line of sight, else the face is seen from behind.
+  const double cos_facing = d.X_CP.linear().col(2).dot(p_CP_C) / p_CP_C.norm();
+  if (cos_facing <= 0.0) {
+    return Reject(DetectorCheck::kFacing, RadToDeg(std::acos(std::max(-1.0, cos_facing))), 90.0);
   }
   d.cov_CP = PoseCovariance(d.X_CP, camera_, object_, image_, vision_.pixel_sigma_floor_px,
                             vision_.covariance_inflation, &d.reprojection_rms_px);
   if (d.reprojection_rms_px > vision_.max_reprojection_rms_px) {
-    diag_.reason = "reprojection error too large";
-    return std::nullopt;
+    return Reject(DetectorCheck::kReprojection, d.reprojection_rms_px,
+                  vision_.max_reprojection_rms_px);
   }
   d.inliers = static_cast<int>(object_.size());
-  d.valve_angle_rad.assign(panel_.valves.size(), std::nullopt);
-  diag_.reason = "detected";
+  diag_.outcome = {DetectorCheck::kDetected};
   return d;
 }
 

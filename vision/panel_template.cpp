@@ -17,10 +17,10 @@ constexpr std::uint64_t kTemplateSeed = 0x7a11e5;
 constexpr int kShift = 4;  // sub-pixel bits for OpenCV's drawing functions
 constexpr double kSub = 1 << kShift;
 
-const cv::Scalar kPaint(40, 185, 232);     // safety yellow (BGR)
+const cv::Scalar kPaint(40, 185, 232);  // safety yellow (BGR)
 const cv::Scalar kBlack(25, 25, 25);
 const cv::Scalar kWhite(235, 235, 235);
-const cv::Scalar kBoss(196, 198, 200);     // light machined steel
+const cv::Scalar kBoss(196, 198, 200);  // light machined steel
 const cv::Scalar kRed(40, 40, 190);
 
 // Drawing in panel metres on the template image.
@@ -65,8 +65,7 @@ void Text(Canvas& c, const std::string& text, double x_m, double y_m, double hei
 }
 
 /// Width in m of `text` drawn `height_m` tall by Text().
-double TextWidth(const std::string& text, double height_m,
-                 int font = cv::FONT_HERSHEY_DUPLEX) {
+double TextWidth(const std::string& text, double height_m, int font = cv::FONT_HERSHEY_DUPLEX) {
   int base = 0;
   const cv::Size s1 = cv::getTextSize(text, font, 1.0, 1, &base);
   return height_m * s1.width / s1.height;
@@ -283,16 +282,27 @@ double ValveBossRadius_m(const PanelParams& panel) {
   return std::max(r, 0.55 * panel.crossbar_length_m);
 }
 
+Eigen::Vector2d FacePointFromTemplatePixel(const Eigen::Vector2d& face_size_m, const cv::Size& size,
+                                           const cv::Point2d& uv) {
+  const double w = face_size_m.x(), h = face_size_m.y();
+  return {(uv.x + 0.5) * w / size.width - w / 2, (uv.y + 0.5) * h / size.height - h / 2};
+}
+
+cv::Point2d TemplatePixelFromFacePoint(const Eigen::Vector2d& face_size_m, const cv::Size& size,
+                                       const Eigen::Vector2d& xy_P_m) {
+  const double w = face_size_m.x(), h = face_size_m.y();
+  return {(xy_P_m.x() + w / 2) * size.width / w - 0.5,
+          (xy_P_m.y() + h / 2) * size.height / h - 0.5};
+}
+
 Eigen::Vector2d PanelPointFromTemplatePixel(const PanelParams& panel, const cv::Size& size,
                                             const cv::Point2d& uv) {
-  return {(uv.x + 0.5) * panel.width_m / size.width - panel.width_m / 2,
-          (uv.y + 0.5) * panel.height_m / size.height - panel.height_m / 2};
+  return FacePointFromTemplatePixel({panel.width_m, panel.height_m}, size, uv);
 }
 
 cv::Point2d TemplatePixelFromPanelPoint(const PanelParams& panel, const cv::Size& size,
                                         const Eigen::Vector2d& xy_P_m) {
-  return {(xy_P_m.x() + panel.width_m / 2) * size.width / panel.width_m - 0.5,
-          (xy_P_m.y() + panel.height_m / 2) * size.height / panel.height_m - 0.5};
+  return TemplatePixelFromFacePoint({panel.width_m, panel.height_m}, size, xy_P_m);
 }
 
 cv::Mat GeneratePanelTemplate(const PanelParams& panel, int width_px) {

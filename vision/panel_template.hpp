@@ -23,12 +23,19 @@ cv::Mat GeneratePanelTemplate(const PanelParams& panel, int width_px);
 /// Radius of the plain boss drawn around every valve stem, m (the valve-angle search area).
 double ValveBossRadius_m(const PanelParams& panel);
 
-/// Panel point (x_P, y_P) in m of the template pixel coordinate (u, v) (pixel centres at
-/// integers) in a template of `size` covering the face of `panel`.
+/// Point (x_P, y_P) in m of the template pixel coordinate (u, v) (pixel centres at integers)
+/// in a template of `size` covering a face of `face_size_m` (width, height) centred on P's
+/// origin, as the panel's face above (any planar template, e.g. a photographed object).
+Eigen::Vector2d FacePointFromTemplatePixel(const Eigen::Vector2d& face_size_m, const cv::Size& size,
+                                           const cv::Point2d& uv);
+
+/// Inverse of FacePointFromTemplatePixel.
+cv::Point2d TemplatePixelFromFacePoint(const Eigen::Vector2d& face_size_m, const cv::Size& size,
+                                       const Eigen::Vector2d& xy_P_m);
+
+/// The same for the face of `panel`.
 Eigen::Vector2d PanelPointFromTemplatePixel(const PanelParams& panel, const cv::Size& size,
                                             const cv::Point2d& uv);
-
-/// Inverse of PanelPointFromTemplatePixel.
 cv::Point2d TemplatePixelFromPanelPoint(const PanelParams& panel, const cv::Size& size,
                                         const Eigen::Vector2d& xy_P_m);
 
