@@ -19,6 +19,8 @@ class RenderedPerception final : public Perception {
 
   bool Observe(const SceneState& scene, const std::optional<Pose3>& prior_X_CP,
                PanelDetection* out) override;
+  /// The detector's failed check (vision/detector_checks.hpp) in the last frame.
+  std::string MissReason() const override { return pipeline_.MissReason(); }
 
   /// Per-stage vision timing, measured with `clock` (which must outlive this object).
   void MeasureWith(WallClock* clock);

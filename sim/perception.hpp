@@ -6,6 +6,7 @@
 //   - ModelPerception (camera.mode "model"): detections drawn from a noise model of the true
 //     relative pose, no pixels (sim/detection_model.hpp).
 #include <optional>
+#include <string>
 
 #include "core/detection.hpp"
 #include "core/scene.hpp"
@@ -20,6 +21,9 @@ class Perception {
   /// in the camera, for tracking, or empty. Returns true and fills *out when the panel is seen.
   virtual bool Observe(const SceneState& scene, const std::optional<Pose3>& prior_X_CP,
                        PanelDetection* out) = 0;
+  /// Why the last Observe saw no panel, for events.jsonl: the vision check that failed, with
+  /// the value it measured and its threshold; empty when there is nothing to say.
+  virtual std::string MissReason() const { return {}; }
 };
 
 class ModelPerception final : public Perception {

@@ -150,7 +150,13 @@ void Simulation::NavigationTick() {
     Emit({t_s, "detection_rejected", {{"mahalanobis_sq", navigator_.ekf().last_mahalanobis_sq()}}});
   }
   if (r.transition != DetectionTransition::kNone) {
-    Emit({t_s, DetectionTransitionName(r.transition), {}});
+    Event event{t_s, DetectionTransitionName(r.transition), {}};
+    if (r.transition == DetectionTransition::kLost) {  // why the last frame gave nothing
+      const std::string why = has_detection_ ? "the navigation filter rejected the detection"
+                                             : perception_->MissReason();
+      if (!why.empty()) event.data.emplace_back("reason", why);
+    }
+    Emit(std::move(event));
   }
 }
 
