@@ -221,9 +221,13 @@ TEST_F(PhotoDetectionTest, FindsThePhotographedTemplateAcrossScaleRotationPerspe
       r.error_rel.push_back(CornerError(vision_->detector().diagnostics().H_image_P, s) /
                             TemplateSize(s));
     }
-    std::printf("[ photo ] %-22s %6d/%-2d %20.2f %% %20.2f %%%s%s\n", family.name.c_str(),
-                r.detected, r.scenes, 100 * Median(r.error_rel), 100 * Max(r.error_rel),
-                family.in_range ? "" : "  (outside the documented range)",
+    char errors[64] = "                     -                      -";
+    if (r.detected > 0) {
+      std::snprintf(errors, sizeof errors, "%20.2f %% %20.2f %%", 100 * Median(r.error_rel),
+                    100 * Max(r.error_rel));
+    }
+    std::printf("[ photo ] %-22s %6d/%-2d %s%s%s\n", family.name.c_str(), r.detected, r.scenes,
+                errors, family.in_range ? "" : "  (outside the documented range)",
                 r.first_miss.empty() ? "" : ("  miss: " + r.first_miss).c_str());
     if (!family.in_range) continue;
     in_range_detected += r.detected;
