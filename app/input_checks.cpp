@@ -1,5 +1,8 @@
 #include "app/input_checks.hpp"
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdint>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
@@ -47,6 +50,30 @@ cv::Size JpegSize(const std::string& b) {
     i += 2 + length;
   }
   throw std::invalid_argument("a corrupt JPEG (no frame header)");
+}
+
+/// cv::imdecode with the process's stderr sent to a temporary file meanwhile: libpng and
+/// libjpeg print their complaints about a damaged file there; the caller reports the failure.
+cv::Mat DecodeQuietly(const std::vector<unsigned char>& bytes) {
+  std::fflush(stderr);
+  FILE* sink = std::tmpfile();
+  const int saved = sink ? ::dup(STDERR_FILENO) : -1;
+  if (saved < 0 || ::dup2(::fileno(sink), STDERR_FILENO) < 0) {
+    if (saved >= 0) ::close(saved);
+    if (sink) std::fclose(sink);
+    return cv::imdecode(bytes, cv::IMREAD_COLOR);
+  }
+  cv::Mat image;
+  try {
+    image = cv::imdecode(bytes, cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    image.release();
+  }
+  std::fflush(stderr);
+  ::dup2(saved, STDERR_FILENO);
+  ::close(saved);
+  std::fclose(sink);
+  return image;
 }
 
 // A problem of the scenario's field `pointer`, about the file it names.
@@ -161,7 +188,7 @@ cv::Mat DecodeImageBytes(const std::string& bytes, int max_side_px) {
   const std::vector<unsigned char> data(bytes.begin(), bytes.end());
   cv::Mat image;
   try {
-    image = cv::imdecode(data, cv::IMREAD_COLOR);
+    image = DecodeQuietly(data);
   } catch (const cv::Exception&) {
     image.release();
   }
