@@ -2,11 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 #include "app/atomic_file.hpp"
 #include "app/episodes.hpp"
@@ -93,10 +95,11 @@ fs::path DataDir() {
 
 namespace {
 
-// Writes the learned model and the pilot's demonstrations beside the results.
+// Writes the model (learned or loaded) and the pilot's demonstrations recorded now beside the
+// results.
 void WriteModelOutputs(const fs::path& dir, const DmpModel& model, const ModelSource& source) {
-  SaveDmpModel(dir / "model.json", model, "learned by valvesim run");
-  if (source.kind != "pilot") return;
+  SaveDmpModel(dir / "model.json", model, "the model valvesim run reproduced");
+  if (source.recorded.empty()) return;
   fs::create_directories(dir / "demos");
   for (std::size_t k = 0; k < source.recorded.size(); ++k) {
     char name[32];
@@ -125,8 +128,8 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   const double t_start = clock.Seconds();
   const fs::path file =
       options.scenario.empty() ? DataDir() / "scenarios" / "nominal.json" : options.scenario;
-  const Scenario scenario =
-      LoadSimulatedScenario(file, MakeLoadOptions(options.overrides, options.seed));
+  Scenario scenario = LoadSimulatedScenario(file, MakeLoadOptions(options.overrides, options.seed));
+  if (!options.model.empty()) scenario.dmp.model = options.model.lexically_normal().string();
   // Everything the run would fail on later is checked before any work (as validate does).
   CheckScenarioInputs(scenario, file.string(), {.camera = RendersCamera(scenario)});
   if (RendersCamera(scenario)) CheckRenderingAvailable(scenario);
@@ -235,6 +238,43 @@ int ValidateCommand(const std::vector<fs::path>& files, const std::vector<std::s
       rc = kExitBadInput;
     }
   }
+  return rc;
+}
+
+int ValidateOverrideSets(const std::vector<fs::path>& files,
+                         const std::vector<std::string>& overrides, const fs::path& sets_file,
+                         std::ostream& out) {
+  std::istringstream lines(ReadTextFile(sets_file));
+  int rc = kExitSuccess;
+  int count = 0;
+  std::string line;
+  for (int n = 1; std::getline(lines, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = sets_file.string() + ":" + std::to_string(n) + ": ";
+    std::vector<std::string> sets = overrides;
+    Json j;
+    try {
+      j = Json::parse(line);
+    } catch (const Json::exception&) {
+      j = nullptr;
+    }
+    const auto is_string = [](const Json& s) { return s.is_string(); };
+    if (!j.is_array() || !std::all_of(j.begin(), j.end(), is_string)) {
+      throw UsageError(where + "expected a JSON array of \"pointer=value\" strings");
+    }
+    for (const Json& s : j) sets.push_back(s.get<std::string>());
+    ++count;
+    for (const auto& file : files) {
+      try {
+        LoadScenarioFile(file, MakeLoadOptions(sets, std::nullopt));
+      } catch (const ScenarioError& e) {
+        std::istringstream message(e.what());
+        for (std::string m; std::getline(message, m);) out << where << m << "\n";
+        rc = kExitBadInput;
+      }
+    }
+  }
+  if (rc == kExitSuccess) out << sets_file.string() << ": ok (" << count << " override sets)\n";
   return rc;
 }
 

@@ -38,11 +38,15 @@ struct RunOptions {
   std::filesystem::path out_dir = "out/run";
   std::vector<std::string> overrides;  // --set path=value
   std::optional<std::uint64_t> seed;
-  bool progress = true;  // on stderr, only when it is a terminal
+  bool progress = true;                // on stderr, only when it is a terminal
+  std::filesystem::path model;         // a saved model to reproduce (sets dmp.model)
 };
 
 /// Learns (from the scenario's demonstration files, or from demonstrations the pilot records
-/// now), reproduces, and writes the outputs in options.out_dir.
+/// now) or loads the model of dmp.model (options.model), checks it, reproduces, and writes the
+/// outputs in options.out_dir. Reproducing a saved model gives the same bytes as learning it
+/// again from the same demonstrations and scenario (but for scenario.resolved.json, which
+/// names the model, and timing.json).
 int RunCommand(const RunOptions& options, std::ostream& out);
 
 struct DemosOptions {
@@ -59,6 +63,13 @@ struct DemosOptions {
 int DemosCommand(const DemosOptions& options, std::ostream& out);
 int ValidateCommand(const std::vector<std::filesystem::path>& files,
                     const std::vector<std::string>& overrides, std::ostream& out);
+/// validate --sets-file: every non-blank line of `sets_file` is one set of overrides (a JSON
+/// array of "pointer=value" strings, as --set takes them, applied after `overrides`), checked
+/// against every file in one process (a sweep's episodes). Each error line is prefixed with
+/// "SETS_FILE:LINE: ". A line that is not such an array is a UsageError.
+int ValidateOverrideSets(const std::vector<std::filesystem::path>& files,
+                         const std::vector<std::string>& overrides,
+                         const std::filesystem::path& sets_file, std::ostream& out);
 int SchemaCommand(const std::filesystem::path& out_file, std::ostream& out);
 
 }  // namespace valvesim

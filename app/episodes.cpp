@@ -4,13 +4,15 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "app/rendered_perception.hpp"
 #include "app/run_outputs.hpp"
 #include "core/rng.hpp"
 #include "scenarios/demonstration_io.hpp"
-#include "sim/initial_state.hpp"
+#include "scenarios/dmp_io.hpp"
 #include "scenarios/scenario_io.hpp"
+#include "sim/initial_state.hpp"
 #include "sim/simulation.hpp"
 
 namespace valvesim {
@@ -30,8 +32,8 @@ std::uint64_t DemoSeed(std::uint64_t seed, int k) {
 }
 
 std::unique_ptr<Perception> MakePerception(const Scenario& scenario,
-                                           const std::filesystem::path& frames_dir,
-                                           int save_every, WallClock* clock) {
+                                           const std::filesystem::path& frames_dir, int save_every,
+                                           WallClock* clock) {
   if (scenario.camera.mode != "render") return nullptr;
   auto perception = std::make_unique<RenderedPerception>(scenario, frames_dir, save_every);
   if (clock) perception->MeasureWith(clock);
@@ -67,11 +69,32 @@ std::vector<DemoRecord> RecordDemonstrations(const Scenario& scenario, int count
   return records;
 }
 
-DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* source) {
+namespace {
+
+// The saved model, with the scenario's reproduction fields, as LearnDmp would have made it.
+DmpModel LoadModel(const Scenario& scenario, ModelSource* source) {
+  DmpModel model = LoadDmpModel(scenario.dmp.model);
+  DmpParams& p = model.params;
+  p.max_substep_s = scenario.dmp.max_substep_s;
+  p.phase = scenario.dmp.phase;
+  p.phase_stop_gain_per_m2 = scenario.dmp.phase_stop_gain_per_m2;
+  p.phase_stop_rotation_weight_m_per_rad = scenario.dmp.phase_stop_rotation_weight_m_per_rad;
+  if (const std::string problem = DmpModelProblem(model); !problem.empty()) {
+    throw ScenarioError(scenario.dmp.model,
+                        {{"", "cannot be reproduced with this scenario's dmp fields: " + problem}});
+  }
+  source->kind = model.demo_origin.empty() ? "model" : model.demo_origin;
+  source->demonstrations = static_cast<int>(model.demo_durations_s.size());
+  source->model_file = scenario.dmp.model;
+  return model;
+}
+
+DmpModel LearnModel(const Scenario& scenario, std::ostream& log, ModelSource* source) {
   std::vector<Demonstration> demos;
   if (!scenario.demonstrations.files.empty()) {
     source->kind = "files";
-    for (const auto& file : scenario.demonstrations.files) demos.push_back(ReadDemonstrationCsv(file));
+    for (const auto& file : scenario.demonstrations.files)
+      demos.push_back(ReadDemonstrationCsv(file));
   } else {
     source->kind = "pilot";
     log << "valvesim: recording " << scenario.demonstrations.pilot_count
@@ -90,7 +113,23 @@ DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* s
                                               " of its demonstrations failed (see the lines "
                                               "above); or give demonstrations.files"}});
   }
-  return LearnDmp(demos, scenario.dmp);
+  DmpModel model = LearnDmp(demos, scenario.dmp);
+  model.demo_origin = source->kind;
+  return model;
+}
+
+}  // namespace
+
+DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* source) {
+  const bool saved = !scenario.dmp.model.empty();
+  DmpModel model = saved ? LoadModel(scenario, source) : LearnModel(scenario, log, source);
+  source->report = ReportOnDmp(model, 1.0 / scenario.sim.control_rate_hz);
+  if (const std::string problem = DmpReportProblem(model, source->report); !problem.empty()) {
+    throw UsageError(saved
+                         ? "the model " + scenario.dmp.model + " fails its checks: " + problem
+                         : "the DMP learned from the demonstrations fails its checks: " + problem);
+  }
+  return model;
 }
 
 }  // namespace valvesim

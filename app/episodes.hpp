@@ -14,6 +14,7 @@
 
 #include "core/demonstration.hpp"
 #include "core/dmp.hpp"
+#include "core/dmp_report.hpp"
 #include "core/scenario.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/perception.hpp"
@@ -34,8 +35,8 @@ std::uint64_t DemoSeed(std::uint64_t seed, int k);
 /// (the simulation then builds the noise model for "model", or has no camera for "off").
 /// Frames are saved in frames_dir every save_every frames (0: never).
 std::unique_ptr<Perception> MakePerception(const Scenario& scenario,
-                                           const std::filesystem::path& frames_dir,
-                                           int save_every, WallClock* clock);
+                                           const std::filesystem::path& frames_dir, int save_every,
+                                           WallClock* clock);
 
 struct DemoRecord {
   Demonstration demonstration;  // the recorded X_VE (estimated) during the pilot's reach
@@ -49,14 +50,20 @@ std::vector<DemoRecord> RecordDemonstrations(const Scenario& scenario, int count
 
 /// Where the model of a run comes from.
 struct ModelSource {
-  std::string kind;                    // "files" or "pilot"
-  std::vector<DemoRecord> recorded;    // the pilot's, when kind == "pilot"
+  std::string kind;                  // where its demonstrations came from: "files", "pilot"
+  std::vector<DemoRecord> recorded;  // the pilot's, when they were recorded now
   int demonstrations = 0;
+  std::string model_file;  // dmp.model, when the model was loaded
+  DmpReport report;        // its learning report (core/dmp_report.hpp)
 };
 
-/// The DMP to reproduce: learned from scenario.demonstrations.files, or from pilot_count
-/// demonstrations recorded now. Throws ScenarioError for unreadable demonstration files and
-/// when no recorded demonstration succeeded; Interrupted on SIGINT/SIGTERM.
+/// The DMP to reproduce: the saved model of scenario.dmp.model (with the scenario's
+/// reproduction fields, core/dmp_model.hpp), or learned from scenario.demonstrations.files, or
+/// from pilot_count demonstrations recorded now. Either way it must pass its checks
+/// (DmpReportProblem, rolled out at the control rate). Throws ScenarioError for an unreadable
+/// or invalid model or demonstration file, UsageError for a model that fails its checks, and
+/// ScenarioError naming demonstrations.pilot_count when no recorded demonstration succeeded;
+/// Interrupted on SIGINT/SIGTERM.
 DmpModel ObtainModel(const Scenario& scenario, std::ostream& log, ModelSource* source);
 
 }  // namespace valvesim

@@ -1,5 +1,8 @@
 #include "app/input_checks.hpp"
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdint>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
@@ -7,6 +10,7 @@
 
 #include "core/dmp.hpp"
 #include "scenarios/demonstration_io.hpp"
+#include "scenarios/dmp_io.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "vision/camera_pipeline.hpp"
 #include "vision/gl_context.hpp"
@@ -48,6 +52,30 @@ cv::Size JpegSize(const std::string& b) {
   throw std::invalid_argument("a corrupt JPEG (no frame header)");
 }
 
+/// cv::imdecode with the process's stderr sent to a temporary file meanwhile: libpng and
+/// libjpeg print their complaints about a damaged file there; the caller reports the failure.
+cv::Mat DecodeQuietly(const std::vector<unsigned char>& bytes) {
+  std::fflush(stderr);
+  FILE* sink = std::tmpfile();
+  const int saved = sink ? ::dup(STDERR_FILENO) : -1;
+  if (saved < 0 || ::dup2(::fileno(sink), STDERR_FILENO) < 0) {
+    if (saved >= 0) ::close(saved);
+    if (sink) std::fclose(sink);
+    return cv::imdecode(bytes, cv::IMREAD_COLOR);
+  }
+  cv::Mat image;
+  try {
+    image = cv::imdecode(bytes, cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    image.release();
+  }
+  std::fflush(stderr);
+  ::dup2(saved, STDERR_FILENO);
+  ::close(saved);
+  std::fclose(sink);
+  return image;
+}
+
 // A problem of the scenario's field `pointer`, about the file it names.
 LoadError FileIssue(const std::string& pointer, const std::string& file, const std::string& what) {
   return {pointer, file + ": " + what};
@@ -75,6 +103,18 @@ void CheckDemonstrations(const Scenario& s, std::vector<LoadError>* errors) {
     errors->push_back(
         {"/demonstrations/files",
          std::string("expected demonstrations a DMP can be learnt from: ") + e.what()});
+  }
+}
+
+// A saved model (dmp.model) replaces learning: it must load (its own checks, dmp_io.hpp).
+void CheckModel(const Scenario& s, std::vector<LoadError>* errors) {
+  try {
+    LoadDmpModel(s.dmp.model);
+  } catch (const ScenarioError& e) {
+    for (const LoadError& d : e.errors()) {
+      errors->push_back(FileIssue("/dmp/model", s.dmp.model,
+                                  (d.pointer.empty() ? "" : d.pointer + ": ") + d.message));
+    }
   }
 }
 
@@ -148,7 +188,7 @@ cv::Mat DecodeImageBytes(const std::string& bytes, int max_side_px) {
   const std::vector<unsigned char> data(bytes.begin(), bytes.end());
   cv::Mat image;
   try {
-    image = cv::imdecode(data, cv::IMREAD_COLOR);
+    image = DecodeQuietly(data);
   } catch (const cv::Exception&) {
     image.release();
   }
@@ -164,7 +204,8 @@ cv::Mat DecodeImageBytes(const std::string& bytes, int max_side_px) {
 
 void CheckScenarioInputs(const Scenario& s, const std::string& source, InputNeeds needs) {
   std::vector<LoadError> errors;
-  if (needs.demonstrations) CheckDemonstrations(s, &errors);
+  if (needs.demonstrations && !s.dmp.model.empty()) CheckModel(s, &errors);
+  if (needs.demonstrations && s.dmp.model.empty()) CheckDemonstrations(s, &errors);
   if (needs.camera) CheckTemplate(s, &errors);
   if (!errors.empty()) throw ScenarioError(source, std::move(errors));
 }

@@ -8,7 +8,9 @@
 #include "app/commands.hpp"
 #include "app/input_checks.hpp"
 #include "app/interrupt.hpp"
+#include "app/detect_command.hpp"
 #include "app/learn_command.hpp"
+#include "app/rollout_command.hpp"
 #include "app/vision_commands.hpp"
 #include "scenarios/output_files.hpp"
 #include "scenarios/scenario_io.hpp"
@@ -30,6 +32,8 @@ int main(int argc, char** argv) {
                       "Override a field: json/pointer=value (repeatable), e.g. "
                       "--set vehicle/mass_kg=100 --set camera/mode=model");
   run_cmd->add_flag("!--no-progress", run.progress, "No progress line on stderr");
+  run_cmd->add_option("--model", run.model,
+                      "Reproduce this saved model (valvesim learn) instead of learning");
 
   DemosOptions demos;
   auto* demos_cmd = app.add_subcommand("demos", "Record demonstrations with the simulated pilot");
@@ -46,6 +50,10 @@ int main(int argc, char** argv) {
       app.add_subcommand("validate", "Check scenario files; print ok or every error");
   validate_cmd->add_option("scenarios", validate_files, "Scenario files")->required();
   validate_cmd->add_option("--set", validate_overrides, "Override a field as in run");
+  std::filesystem::path validate_sets_file;
+  validate_cmd->add_option("--sets-file", validate_sets_file,
+                           "Check many sets of overrides: one JSON array of \"pointer=value\" "
+                           "strings per line");
 
   std::filesystem::path schema_out;
   auto* schema_cmd = app.add_subcommand("schema", "Print the JSON Schema of the scenario format");
@@ -68,16 +76,12 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--annotate", render_opts.annotate, "Draw the detection on the frame");
 
   DetectOptions detect_opts;
-  auto* detect_cmd = app.add_subcommand("detect",
-                                        "Detect the panel and valve angles in an image; "
-                                        "print JSON");
-  detect_cmd->add_option("image", detect_opts.image, "Image file (PNG, JPEG, ...)")->required();
-  detect_cmd->add_option("--template", detect_opts.template_file, "Panel template PNG");
-  detect_cmd->add_option("--camera", detect_opts.camera_file, "Camera JSON (CameraParams fields)");
-  detect_cmd->add_option("-o,--annotated", detect_opts.annotated_out, "Write the annotated image");
+  auto* detect_cmd = AddDetectSubcommand(&app, &detect_opts);
 
   LearnOptions learn_opts;
   auto* learn_cmd = AddLearnSubcommand(&app, &learn_opts);
+  RolloutOptions rollout_opts;
+  auto* rollout_cmd = AddRolloutSubcommand(&app, &rollout_opts);
 
   try {
     app.parse(argc, argv);
@@ -95,9 +99,14 @@ int main(int argc, char** argv) {
     int rc = kExitInternal;
     if (*run_cmd) rc = RunCommand(run, std::cout);
     if (*demos_cmd) rc = DemosCommand(demos, std::cout);
-    if (*validate_cmd) rc = ValidateCommand(validate_files, validate_overrides, std::cout);
+    if (*validate_cmd && !validate_sets_file.empty()) {
+      rc = ValidateOverrideSets(validate_files, validate_overrides, validate_sets_file, std::cout);
+    } else if (*validate_cmd) {
+      rc = ValidateCommand(validate_files, validate_overrides, std::cout);
+    }
     if (*schema_cmd) rc = SchemaCommand(schema_out, std::cout);
     if (*learn_cmd) rc = LearnCommand(learn_opts, std::cout);
+    if (*rollout_cmd) rc = RolloutCommand(rollout_opts, std::cout);
     if (*template_cmd) rc = TemplateCommand(template_opts, std::cout);
     if (*render_cmd) rc = RenderCommand(render_opts, std::cout);
     if (*detect_cmd) rc = DetectCommand(detect_opts, std::cout);

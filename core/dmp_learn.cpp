@@ -1,29 +1,25 @@
-// LearnDmp: preprocessing of the demonstrations, attractors by least squares, stiffness from
-// the residual covariance (the steps are documented in core/dmp.hpp).
+// LearnDmp: attractors by regularised least squares, stiffness from the residual covariance
+// (the steps are documented in core/dmp.hpp; preprocessing is core/dmp_preprocess.cpp).
 #include <Eigen/Dense>
 #include <cmath>
 #include <stdexcept>
 
 #include "core/dmp.hpp"
 #include "core/dmp_internal.hpp"
+#include "core/dmp_preprocess.hpp"
 
 namespace valvesim {
 namespace {
 
-using Traj = std::vector<Vec6>;
 using Matrix = Eigen::MatrixXd;
+using RowMatrix6 = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
+using dmp_internal::LearningData;
+using dmp_internal::Traj;
 
-// Learning data: every demonstration on the common grid tau_k = k dt, k < N, in learning
-// coordinates (p and rpy, or p and the rotation vector relative to R_ref).
-struct Data {
-  int num_demos = 0;
-  int N = 0;
-  double T = 0.0;
-  double dt = 0.0;
-  std::vector<Traj> x, xd, xdd;
-  Traj mean_pose;                 // p and rpy, mean over the demonstrations (unsmoothed)
-  Mat3 R_ref = Mat3::Identity();  // quaternion mode: the chart's origin (mean end orientation)
-};
+// A trajectory (N poses) as an N x 6 matrix, without copying.
+Eigen::Map<const RowMatrix6> AsMatrix(const Traj& t) {
+  return Eigen::Map<const RowMatrix6>(t.front().data(), static_cast<Eigen::Index>(t.size()), 6);
+}
 
 void CheckInputs(const std::vector<Demonstration>& demos, const DmpParams& params) {
   std::string text;
@@ -41,93 +37,8 @@ void CheckInputs(const std::vector<Demonstration>& demos, const DmpParams& param
   }
 }
 
-// Unwrapped along each demonstration, then shifted by whole turns to start within pi of the
-// first demonstration's start, so that the demonstrations can be averaged angle by angle.
-std::vector<Demonstration> Align(const std::vector<Demonstration>& demos) {
-  std::vector<Demonstration> out = demos;
-  for (auto& d : out) UnwrapDemonstration(&d);
-  const Vec3 ref = out.front().rpy_VE_rad.front();
-  for (auto& d : out) {
-    Vec3 shift;
-    for (int a = 0; a < 3; ++a)
-      shift[a] = UnwrapNear(d.rpy_VE_rad[0][a], ref[a]) - d.rpy_VE_rad[0][a];
-    for (auto& rpy : d.rpy_VE_rad) rpy += shift;
-  }
-  return out;
-}
-
-// N poses (p, rpy) at equal steps over the demonstration's own duration, linear interpolation.
-Traj Resample(const Demonstration& d, int N) {
-  Traj out(static_cast<std::size_t>(N));
-  const double t0 = d.t_s.front();
-  const double D = d.duration_s();
-  std::size_t j = 0;
-  for (int k = 0; k < N; ++k) {
-    const double t = k == N - 1 ? d.t_s.back() : t0 + D * k / (N - 1);
-    while (j + 2 < d.t_s.size() && d.t_s[j + 1] < t) ++j;
-    const double f = std::clamp((t - d.t_s[j]) / (d.t_s[j + 1] - d.t_s[j]), 0.0, 1.0);
-    Vec6& x = out[static_cast<std::size_t>(k)];
-    x.head<3>() = (1.0 - f) * d.p_VE_V_m[j] + f * d.p_VE_V_m[j + 1];
-    x.tail<3>() = (1.0 - f) * d.rpy_VE_rad[j] + f * d.rpy_VE_rad[j + 1];
-  }
-  return out;
-}
-
-// Centred moving average of `width` (odd) samples; the window shrinks at the ends.
-Traj Smooth(const Traj& in, int width) {
-  const int N = static_cast<int>(in.size());
-  Traj out(in.size());
-  for (int k = 0; k < N; ++k) {
-    const int r = std::min({width / 2, k, N - 1 - k});
-    Vec6 sum = Vec6::Zero();
-    for (int j = k - r; j <= k + r; ++j) sum += in[static_cast<std::size_t>(j)];
-    out[static_cast<std::size_t>(k)] = sum / (2 * r + 1);
-  }
-  return out;
-}
-
-// Central differences inside, one-sided at the two ends.
-Traj Differentiate(const Traj& in, double dt) {
-  const std::size_t N = in.size();
-  Traj out(N);
-  out[0] = (in[1] - in[0]) / dt;
-  out[N - 1] = (in[N - 1] - in[N - 2]) / dt;
-  for (std::size_t k = 1; k + 1 < N; ++k) out[k] = (in[k + 1] - in[k - 1]) / (2.0 * dt);
-  return out;
-}
-
-Data Preprocess(const std::vector<Demonstration>& demos, const DmpParams& p) {
-  const std::vector<Demonstration> aligned = Align(demos);
-  Data data;
-  data.num_demos = static_cast<int>(demos.size());
-  data.N = p.num_samples;
-  for (const auto& d : aligned) data.T += d.duration_s() / data.num_demos;
-  data.dt = data.T / (data.N - 1);
-  std::vector<Traj> poses;
-  for (const auto& d : aligned) poses.push_back(Resample(d, data.N));
-  data.mean_pose.assign(static_cast<std::size_t>(data.N), Vec6::Zero());
-  for (const Traj& pose : poses) {
-    for (int k = 0; k < data.N; ++k) data.mean_pose[k] += pose[k] / data.num_demos;
-  }
-  const bool quaternion = p.orientation == "quaternion";
-  data.R_ref = RotationFromRpy(Vec3(data.mean_pose.back().tail<3>()));
-  for (Traj& x : poses) {
-    if (quaternion) {
-      for (Vec6& pose : x) {
-        const Mat3 R_rel = RotationFromRpy(Vec3(pose.tail<3>())) * data.R_ref.transpose();
-        pose.tail<3>() = dmp_internal::LogRotation(Eigen::Quaterniond(R_rel));
-      }
-    }
-    Traj xd = Differentiate(Smooth(x, p.smoothing_points), data.dt);
-    data.xdd.push_back(Differentiate(Smooth(xd, p.smoothing_points), data.dt));
-    data.xd.push_back(std::move(xd));
-    data.x.push_back(std::move(x));
-  }
-  return data;
-}
-
-// Row k: the normalised weights at tau_k.
-Matrix BasisMatrix(const DmpModel& model, const Data& data) {
+// Row k: the weights at tau_k.
+Matrix BasisMatrix(const DmpModel& model, const LearningData& data) {
   const int K = model.num_basis();
   Matrix H(data.N, K);
   std::vector<double> h(static_cast<std::size_t>(K));
@@ -138,62 +49,69 @@ Matrix BasisMatrix(const DmpModel& model, const Data& data) {
   return H;
 }
 
-// Mean over the demonstrations, sample by sample, of f(m, k) (a Vec6), as an N x 6 matrix.
-template <class F>
-Matrix MeanOver(const Data& data, F f) {
-  Matrix out = Matrix::Zero(data.N, 6);
-  for (int m = 0; m < data.num_demos; ++m) {
-    for (int k = 0; k < data.N; ++k) out.row(k) += f(m, k).transpose() / data.num_demos;
-  }
-  return out;
-}
-
-// Least squares H * M = B for the K x 6 matrix M; with `pinned`, the last row of M is fixed.
-Matrix SolveAttractors(const Matrix& H, const Matrix& B, const Vec6* pinned) {
-  const Eigen::Index K = H.cols();
+// Regularised least squares H M = B for the K x 6 matrix M (step 3 of core/dmp.hpp): the
+// normal equations plus ridge * mean(diag H^T H) * (M - B(c_i)); with `pinned`, the last row
+// of M is fixed.
+Matrix SolveAttractors(const Matrix& H, const Matrix& B, const Vec6* pinned, double ridge) {
+  const Eigen::Index K = H.cols(), N = H.rows();
   const Eigen::Index free = pinned ? K - 1 : K;
   Matrix rhs = B;
   if (pinned) rhs -= H.col(K - 1) * pinned->transpose();
-  Eigen::ColPivHouseholderQR<Matrix> qr(H.leftCols(free));
-  if (qr.rank() < free) {
-    throw std::invalid_argument("LearnDmp: the attractors are not identifiable (rank " +
-                                std::to_string(qr.rank()) + " < " + std::to_string(free) +
-                                "); use fewer Gaussians or more samples");
+  Matrix A = Matrix::Zero(free, free);
+  A.selfadjointView<Eigen::Lower>().rankUpdate(H.leftCols(free).transpose());
+  A = A.selfadjointView<Eigen::Lower>();
+  Matrix b = H.leftCols(free).transpose() * rhs;
+  const double lambda = ridge * A.trace() / static_cast<double>(free);
+  for (Eigen::Index i = 0; i < free; ++i) {
+    // The target at the sample nearest the centre c_i = i T/(K-1).
+    const Eigen::Index k = static_cast<Eigen::Index>(
+        std::llround(static_cast<double>(i * (N - 1)) / static_cast<double>(K - 1)));
+    A(i, i) += lambda;
+    b.row(i) += lambda * B.row(k);
+  }
+  Eigen::LDLT<Matrix> ldlt(A);
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-15)) {
+    throw std::invalid_argument(
+        "LearnDmp: the attractors are not identifiable (singular least squares); use fewer "
+        "Gaussians (dmp.num_basis), more samples (dmp.num_samples) or a dmp.ridge > 0");
   }
   Matrix M(K, 6);
-  M.topRows(free) = qr.solve(rhs);
+  M.topRows(free) = ldlt.solve(b);
   if (pinned) M.row(K - 1) = pinned->transpose();
   return M;
 }
 
-Vec6 Target(const Data& d, int m, int k, double kp, double kv) {
-  return d.x[m][k] + d.xd[m][k] * (kv / kp) + d.xdd[m][k] / kp;
-}
-
-// Step 4 of core/dmp.hpp: W_i = (S_i + reg I)^-1, eigenvalues rescaled together.
-std::vector<Mat6> LearnStiffness(const Data& data, const Matrix& H, const Matrix& MU,
-                                 const DmpParams& p, double kv) {
+// The h_i-weighted residual covariances S_i / sum_k h_ik of step 4. With the mean target
+// ybar_k and the across-demonstration covariance C_k at each sample,
+// sum_m (y_mk - mu)(y_mk - mu)^T = M (C_k + (ybar_k - mu)(ybar_k - mu)^T), so the work is
+// per sample, not per sample and demonstration.
+std::vector<Mat6> ResidualCovariances(const LearningData& data, const Matrix& H, const Matrix& MU) {
   const Eigen::Index K = H.cols();
   std::vector<Mat6> S(static_cast<std::size_t>(K), Mat6::Zero());
   std::vector<double> wsum(static_cast<std::size_t>(K), 0.0);
-  for (int m = 0; m < data.num_demos; ++m) {
-    for (int k = 0; k < data.N; ++k) {
-      const Vec6 y = Target(data, m, k, p.kp, kv);
-      for (Eigen::Index i = 0; i < K; ++i) {
-        const double h = H(k, i);
-        if (h == 0.0) continue;
-        const Vec6 r = y - MU.row(i).transpose();
-        S[i].noalias() += h * r * r.transpose();
-        wsum[i] += h;
-      }
+  for (int k = 0; k < data.N; ++k) {
+    const auto s = static_cast<std::size_t>(k);
+    for (Eigen::Index i = 0; i < K; ++i) {
+      const double h = H(k, i);
+      if (h == 0.0) continue;
+      const Vec6 e = data.y[s] - MU.row(i).transpose();
+      S[i].noalias() += h * (data.y_cov[s] + e * e.transpose());
+      wsum[i] += h;
     }
   }
+  for (std::size_t i = 0; i < S.size(); ++i) S[i] /= wsum[i];
+  return S;
+}
+
+// Step 4 of core/dmp.hpp: W_i = (S_i + reg I)^-1, eigenvalues rescaled together.
+std::vector<Mat6> LearnStiffness(const LearningData& data, const Matrix& H, const Matrix& MU,
+                                 const DmpParams& p) {
+  const std::vector<Mat6> S = ResidualCovariances(data, H, MU);
   std::vector<Mat6> V(S.size());
   std::vector<Vec6> lambda(S.size());
   double lmin = std::numeric_limits<double>::infinity(), lmax = 0.0;
   for (std::size_t i = 0; i < S.size(); ++i) {
-    const Mat6 C = S[i] / wsum[i] + p.regularization * Mat6::Identity();
-    Eigen::SelfAdjointEigenSolver<Mat6> es(C);
+    Eigen::SelfAdjointEigenSolver<Mat6> es(S[i] + p.regularization * Mat6::Identity());
     V[i] = es.eigenvectors();
     lambda[i] = es.eigenvalues().cwiseInverse();  // eigenvalues of W_i = C^-1
     lmin = std::min(lmin, lambda[i].minCoeff());
@@ -214,72 +132,62 @@ std::vector<Mat6> LearnStiffness(const Data& data, const Matrix& H, const Matrix
 }
 
 // Step 5 of core/dmp.hpp: with m_i = K_i mu_i the problem is linear with the same H.
-Matrix RefitAttractors(const Data& data, const Matrix& H, const std::vector<Mat6>& Kp,
-                       const Vec6* pinned, double kv) {
-  const Matrix xbar = MeanOver(data, [&](int m, int k) { return data.x[m][k]; });
-  Matrix B =
-      MeanOver(data, [&](int m, int k) { return Vec6(data.xdd[m][k] + kv * data.xd[m][k]); });
+Matrix RefitAttractors(const LearningData& data, const Matrix& H, const std::vector<Mat6>& Kp,
+                       const Vec6* pinned, double kv, double ridge) {
+  Matrix B(data.N, 6);
   for (int k = 0; k < data.N; ++k) {
+    const auto s = static_cast<std::size_t>(k);
     Mat6 Keff = Mat6::Zero();
-    for (Eigen::Index i = 0; i < H.cols(); ++i) Keff += H(k, i) * Kp[static_cast<std::size_t>(i)];
-    B.row(k) += (Keff * xbar.row(k).transpose()).transpose();
+    for (Eigen::Index i = 0; i < H.cols(); ++i) {
+      if (H(k, i) != 0.0) Keff += H(k, i) * Kp[static_cast<std::size_t>(i)];
+    }
+    B.row(k) = (data.xdd[s] + kv * data.xd[s] + Keff * data.x[s]).transpose();
   }
   Vec6 pinned_m;
   if (pinned) pinned_m = Kp.back() * *pinned;
-  Matrix M = SolveAttractors(H, B, pinned ? &pinned_m : nullptr);
+  Matrix M = SolveAttractors(H, B, pinned ? &pinned_m : nullptr, ridge);
   for (Eigen::Index i = 0; i < M.rows(); ++i) {
     M.row(i) = Kp[static_cast<std::size_t>(i)].ldlt().solve(Vec6(M.row(i).transpose())).transpose();
   }
+  if (pinned) M.row(M.rows() - 1) = pinned->transpose();  // exactly, not through K^-1 K
   return M;
 }
 
-// Attractors from learning coordinates to poses (p, rpy).
-std::vector<Vec6> ToPoses(const Matrix& MU, const Data& data, bool quaternion) {
-  std::vector<Vec6> out(static_cast<std::size_t>(MU.rows()));
-  Vec3 previous = data.mean_pose.front().tail<3>();
-  for (Eigen::Index i = 0; i < MU.rows(); ++i) {
-    Vec6 x = MU.row(i).transpose();
-    if (quaternion) {
-      const Mat3 R = dmp_internal::ExpRotation(Vec3(x.tail<3>())).toRotationMatrix() * data.R_ref;
-      const Vec3 rpy = RpyFromRotation(R);
-      for (int a = 0; a < 3; ++a) x[3 + a] = UnwrapNear(rpy[a], previous[a]);
-      previous = x.tail<3>();
-    }
-    out[static_cast<std::size_t>(i)] = x;
-  }
-  return out;
+DmpModel ModelFrame(const LearningData& data, const DmpParams& params) {
+  DmpModel model;
+  model.params = params;
+  model.duration_s = data.T;
+  const int K = params.num_basis;
+  const double sigma_s = params.basis_width * data.T / (K - 1);
+  model.variance_s2 = sigma_s * sigma_s;
+  model.kv = params.kv_mode == "critical" ? 2.0 * std::sqrt(params.kp) : params.kv;
+  for (int i = 0; i < K; ++i) model.centers_s.push_back(data.T * i / (K - 1));
+  model.start = data.mean_pose.front();
+  model.goal << data.mean_pose.back().head<3>(), data.goal_rpy;
+  model.mean_pose = data.mean_pose;
+  return model;
 }
 
 }  // namespace
 
 DmpModel LearnDmp(const std::vector<Demonstration>& demos, const DmpParams& params) {
   CheckInputs(demos, params);
-  const Data data = Preprocess(demos, params);
-  DmpModel model;
-  model.params = params;
-  model.duration_s = data.T;
-  const int K = params.num_basis;
-  model.variance_s2 = params.variance_factor * data.T / K;
-  model.kv = params.kv_mode == "critical" ? 2.0 * std::sqrt(params.kp) : params.kv;
-  for (int i = 0; i < K; ++i) model.centers_s.push_back(data.T * i / (K - 1));
-
+  const double kv = params.kv_mode == "critical" ? 2.0 * std::sqrt(params.kp) : params.kv;
+  const LearningData data = dmp_internal::PreprocessDemonstrations(demos, params, kv);
+  DmpModel model = ModelFrame(data, params);
   const Matrix H = BasisMatrix(model, data);
-  const double kp = params.kp, kv = model.kv;
-  const Matrix Y = MeanOver(data, [&](int m, int k) { return Target(data, m, k, kp, kv); });
-  const Vec6 goal_coords = MeanOver(data, [&](int m, int) { return data.x[m].back(); }).row(0);
-  const Vec6* pinned = params.pin_goal ? &goal_coords : nullptr;
-  Matrix MU = SolveAttractors(H, Y, pinned);
-
+  const Vec6* pinned = params.pin_goal ? &data.goal_coords : nullptr;
+  Matrix MU = SolveAttractors(H, AsMatrix(data.y), pinned, params.ridge);
   if (params.stiffness == "learned") {
-    model.stiffness = LearnStiffness(data, H, MU, params, kv);
-    if (params.refit_attractors) MU = RefitAttractors(data, H, model.stiffness, pinned, kv);
+    model.stiffness = LearnStiffness(data, H, MU, params);
+    if (params.refit_attractors) {
+      MU = RefitAttractors(data, H, model.stiffness, pinned, kv, params.ridge);
+    }
   } else {
-    model.stiffness.assign(static_cast<std::size_t>(K), kp * Mat6::Identity());
+    model.stiffness.assign(static_cast<std::size_t>(params.num_basis),
+                           params.kp * Mat6::Identity());
   }
-  model.attractors = ToPoses(MU, data, params.orientation == "quaternion");
-  model.start = data.mean_pose.front();
-  model.goal = data.mean_pose.back();
-  model.mean_pose = data.mean_pose;
+  for (Eigen::Index i = 0; i < MU.rows(); ++i) model.attractors.emplace_back(MU.row(i).transpose());
   for (const auto& d : demos) {
     model.demo_durations_s.push_back(d.duration_s());
     model.demo_sources.push_back(d.source);

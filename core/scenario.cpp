@@ -97,11 +97,29 @@ void VehicleAndTaskRules(const Scenario& s, Rules* r) {
            "start_s < sim.duration_s",
            [&] { return Got("start_s", p.start_s, ">=", "duration_s", s.sim.duration_s); });
   }
+  for (std::size_t i = 0; i < s.camera_occlusions.size(); ++i) {
+    const double start_s = s.camera_occlusions[i].start_s;
+    r->Add(start_s < s.sim.duration_s, "camera_occlusions/" + std::to_string(i) + "/start_s",
+           "start_s < sim.duration_s",
+           [&] { return Got("start_s", start_s, ">=", "duration_s", s.sim.duration_s); });
+  }
+  const int num_thrusters = static_cast<int>(s.vehicle.thrusters.size());
+  for (std::size_t i = 0; i < s.thruster_failures.size(); ++i) {
+    const ThrusterFailureParams& f = s.thruster_failures[i];
+    const std::string path = "thruster_failures/" + std::to_string(i);
+    r->Add(f.start_s < s.sim.duration_s, path + "/start_s", "start_s < sim.duration_s",
+           [&] { return Got("start_s", f.start_s, ">=", "duration_s", s.sim.duration_s); });
+    r->Add(f.thruster < num_thrusters, path + "/thruster",
+           "thruster < the number of vehicle.thrusters",
+           [&] { return std::to_string(f.thruster) + " (" + std::to_string(num_thrusters) + ")"; });
+  }
   for (const DmpParamIssue& issue : DmpParamIssues(s.dmp)) {
     r->Add(false, "dmp/" + issue.field, issue.message, [] { return ""; });
   }
-  r->Add(!s.demonstrations.files.empty() || s.demonstrations.pilot_count >= 1,
-         "demonstrations/pilot_count", "pilot_count >= 1 when demonstrations.files is empty",
+  r->Add(!s.dmp.model.empty() || !s.demonstrations.files.empty() ||
+             s.demonstrations.pilot_count >= 1,
+         "demonstrations/pilot_count",
+         "pilot_count >= 1 when demonstrations.files and dmp.model are empty",
          [&] { return std::to_string(s.demonstrations.pilot_count); });
 }
 

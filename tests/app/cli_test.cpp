@@ -36,11 +36,33 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_THAT(v.output, HasSubstr("valvesim "));
   for (const char* sub :
-       {"run", "validate", "schema", "demos", "learn", "template", "render", "detect"}) {
+       {"run", "validate", "schema", "demos", "learn", "rollout", "template", "render", "detect"}) {
     const Result h = Cli(std::string(sub) + " --help");
     EXPECT_EQ(h.exit_code, 0) << sub;
     EXPECT_THAT(h.output, HasSubstr("Usage")) << sub;
   }
+}
+
+// learn refuses an ill-conditioned fit with exit 2 and the cause; the shipped
+// demonstrations learn, and their model rolls out.
+TEST(Cli, LearnRefusesAnIllConditionedFitAndRollsOutAGoodOne) {
+  TempDir dir;
+  const std::string demos =
+      (testing::SourceDir() / "scenarios" / "demos" / "demo_00.csv").string() + " " +
+      (testing::SourceDir() / "scenarios" / "demos" / "demo_01.csv").string();
+  const auto model = dir / "model.json";
+  Result r = Cli("learn " + demos + " -o " + model.string() + " --set dmp/basis_width=3");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("valvesim: learn: refusing the model, nothing written: the "
+                                  "Gaussian basis is ill-conditioned"));
+  EXPECT_FALSE(std::filesystem::exists(model));
+  r = Cli("learn " + demos + " -o " + model.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  r = Cli("rollout " + model.string() + " -o " + (dir / "r.csv").string() + " --from 1,2");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = Cli("rollout " + model.string() + " -o " + (dir / "r.csv").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "r.csv"));
 }
 
 TEST(Cli, UnknownSubcommandOrOptionIsBadInput) {
@@ -75,6 +97,34 @@ TEST(Cli, ValidateAcceptsTheShippedScenarios) {
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_THAT(r.output, HasSubstr(": ok"));
   }
+}
+
+TEST(Cli, ValidateChecksManySetsOfOverridesInOneProcess) {
+  TempDir dir;
+  const std::string nominal = (testing::SourceDir() / "scenarios" / "nominal.json").string();
+  const auto good = dir.Write("good.jsonl", R"(["camera/mode=model"]
+
+["perturbations=[]", "task/valve_index=3"]
+)");
+  Result r = Cli("validate " + nominal + " --sets-file " + good.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("good.jsonl: ok (2 override sets)"));
+  const auto bad = dir.Write("bad.jsonl", R"(["camera/mode=model"]
+["vehicle/mas_kg=100"]
+["vehicle/mass_kg=-1", "task/valve_index=7"]
+)");
+  r = Cli("validate " + nominal + " --set camera/mode=model --sets-file " + bad.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("bad.jsonl:2: --set vehicle/mas_kg=100: /vehicle/mas_kg: no "
+                                  "such field in the scenario"));
+  EXPECT_THAT(r.output, HasSubstr("bad.jsonl:3: "));
+  EXPECT_THAT(r.output, HasSubstr("/vehicle/mass_kg: expected a number > 0"));
+  EXPECT_THAT(r.output, HasSubstr("/task/valve_index: must be < 4"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("bad.jsonl:1:")));
+  const auto broken = dir.Write("broken.jsonl", "{\"camera/mode\": \"model\"}\n");
+  r = Cli("validate " + nominal + " --sets-file " + broken.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("broken.jsonl:1: expected a JSON array of \"pointer=value\""));
 }
 
 TEST(Cli, RunWithABadScenarioExitsTwoAndWritesNothing) {
