@@ -111,7 +111,7 @@ void VehicleAndTaskRules(const Scenario& s, Rules* r) {
            [&] { return Got("start_s", f.start_s, ">=", "duration_s", s.sim.duration_s); });
     r->Add(f.thruster < num_thrusters, path + "/thruster",
            "thruster < the number of vehicle.thrusters",
-           [&] { return std::to_string(f.thruster) + " (" + std::to_string(num_thrusters) + ")"; });
+           [&] { return std::to_string(f.thruster) + " of " + std::to_string(num_thrusters); });
   }
   for (const DmpParamIssue& issue : DmpParamIssues(s.dmp)) {
     r->Add(false, "dmp/" + issue.field, issue.message, [] { return ""; });

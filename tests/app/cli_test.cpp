@@ -118,8 +118,9 @@ TEST(Cli, ValidateChecksManySetsOfOverridesInOneProcess) {
   EXPECT_THAT(r.output, HasSubstr("bad.jsonl:2: --set vehicle/mas_kg=100: /vehicle/mas_kg: no "
                                   "such field in the scenario"));
   EXPECT_THAT(r.output, HasSubstr("bad.jsonl:3: "));
-  EXPECT_THAT(r.output, HasSubstr("/vehicle/mass_kg: expected a number > 0"));
-  EXPECT_THAT(r.output, HasSubstr("/task/valve_index: must be < 4"));
+  EXPECT_THAT(r.output, HasSubstr("/vehicle/mass_kg: expected a number in (0, 1e+06], got -1"));
+  EXPECT_THAT(r.output, HasSubstr("/task/valve_index: expected valve_index < the number of "
+                                  "panel.valves, got 7 of 4"));
   EXPECT_THAT(r.output, ::testing::Not(HasSubstr("bad.jsonl:1:")));
   const auto broken = dir.Write("broken.jsonl", "{\"camera/mode\": \"model\"}\n");
   r = Cli("validate " + nominal + " --sets-file " + broken.string());

@@ -139,13 +139,16 @@ TEST_F(ScenarioIoTest, CameraOcclusionsAndThrusterFailuresLoadAndAreChecked) {
     "camera_occlusions": [{"start_s": 31}, {"start_s": 1, "duration_s": 0}],
     "thruster_failures": [{"thruster": 5}, {"thruster": -1}, {"start_s": 40},
                           {"thrust_factor": 1.5}]})");
-  EXPECT_THAT(e, HasSubstr("/camera_occlusions/0/start_s: must be before sim.duration_s (30 s), "
-                           "got 31"));
-  EXPECT_THAT(e, HasSubstr("/camera_occlusions/1/duration_s: expected a number > 0"));
-  EXPECT_THAT(e, HasSubstr("/thruster_failures/0/thruster: must be < 5 (the number of "
-                           "vehicle.thrusters), got 5"));
-  EXPECT_THAT(e, HasSubstr("/thruster_failures/1/thruster: expected an integer >= 0"));
-  EXPECT_THAT(e, HasSubstr("/thruster_failures/2/start_s: must be before sim.duration_s"));
+  EXPECT_THAT(e, HasSubstr("/camera_occlusions/0/start_s: expected start_s < sim.duration_s, "
+                           "got start_s = 31 >= duration_s = 30"));
+  EXPECT_THAT(e, HasSubstr("/camera_occlusions/1/duration_s: expected a number in (0, 1e+06], "
+                           "got 0"));
+  EXPECT_THAT(e, HasSubstr("/thruster_failures/0/thruster: expected thruster < the number of "
+                           "vehicle.thrusters, got 5 of 5"));
+  EXPECT_THAT(e, HasSubstr("/thruster_failures/1/thruster: expected an integer in [0, 1e+06], "
+                           "got -1"));
+  EXPECT_THAT(e, HasSubstr("/thruster_failures/2/start_s: expected start_s < sim.duration_s, "
+                           "got start_s = 40"));
   EXPECT_THAT(e, HasSubstr("/thruster_failures/3/thrust_factor: expected a number in [0, 1]"));
 }
 

@@ -239,9 +239,12 @@ class SlurmTest(unittest.TestCase):
         self.assertEqual(driver.returncode, 128 + signal.SIGTERM, err)
         self.assertIn("interrupted: cancelled Slurm job", err)
         wait_until(lambda: not episode_pids(out), 60, "the cancelled episodes stopped")
-        r = subprocess.run(["squeue", "-h"], env=cluster.env, capture_output=True, text=True,
-                           timeout=30)
-        self.assertEqual(r.stdout.strip(), "")
+        # A cancelled job may show as completing (CG) for a moment; then the queue is empty.
+        def queue_empty():
+            r = subprocess.run(["squeue", "-h"], env=cluster.env, capture_output=True,
+                               text=True, timeout=30)
+            return r.stdout.strip() == ""
+        wait_until(queue_empty, 60, "the cancelled job left the queue")
 
 
 def episode_pids(marker):

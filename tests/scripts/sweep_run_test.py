@@ -131,10 +131,11 @@ class SweepRunTest(unittest.TestCase):
             ({"grid": {"vehicle/mas_kg": [90, 100]}}, "/grid/vehicle~1mas_kg",
              "/vehicle/mas_kg: no such field"),
             ({"random": {"vehicle/mass_kg": {"uniform": [-50, -10]}}},
-             "/random/vehicle~1mass_kg", "/vehicle/mass_kg: expected a number > 0"),
+             "/random/vehicle~1mass_kg", "/vehicle/mass_kg: expected a number in (0, 1e+06], got -"),
             ({"conditions": {"push": {"set": {"thruster_failures": [{"thruster": 9}]}}}},
              "/conditions/push/set/thruster_failures",
-             "/thruster_failures/0/thruster: must be < 5"),
+             "/thruster_failures/0/thruster: expected thruster < the number of vehicle.thrusters, "
+             "got 9 of 5"),
         ]
         for extra, where, message in cases:
             with self.subTest(where=where):
