@@ -133,8 +133,8 @@ TEST(DemonstrationIo, ScenarioFilesResolveAgainstTheScenarioFolder) {
   } catch (const ScenarioError& e) {
     EXPECT_THAT(e.what(), HasSubstr(none.string() +
                                     ": /demonstrations/pilot_count: "
-                                    "expected pilot_count >= 1 when demonstrations.files "
-                                    "is empty, got 0"));
+                                    "expected pilot_count >= 1 when demonstrations.files and dmp.model "
+                                    "are empty, got 0"));
   }
 }
 
