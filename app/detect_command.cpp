@@ -23,7 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kMinDetectImageSide_px = 64;  // ORB's 31 px patches need room
+constexpr int kMinDetectImageSide_px = 64;             // ORB's 31 px patches need room
 constexpr int kMinTemplateSide_px = kMinImageSide_px;  // it is resampled anyway
 constexpr double kAspectTolerance = 0.02;
 

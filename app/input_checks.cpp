@@ -2,8 +2,8 @@
 
 #include <unistd.h>
 
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <vector>

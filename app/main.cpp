@@ -6,9 +6,9 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/detect_command.hpp"
 #include "app/input_checks.hpp"
 #include "app/interrupt.hpp"
-#include "app/detect_command.hpp"
 #include "app/learn_command.hpp"
 #include "app/rollout_command.hpp"
 #include "app/vision_commands.hpp"

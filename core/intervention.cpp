@@ -318,8 +318,8 @@ void Intervention::Retreat(const InterventionInputs& in) {
     return;
   }
   const Pose3 X_VE_standoff = MakePose(Mat3::Identity(), Vec3(0.0, 0.0, -kRetreatStandoff_m));
-  StepController(in, {.X_BE = in.X_WB.inverse() * *in.X_WV * X_VE_standoff,
-                      .align_approach = false});
+  StepController(in,
+                 {.X_BE = in.X_WB.inverse() * *in.X_WV * X_VE_standoff, .align_approach = false});
   const bool open = in.gripper == GripperState::kOpen;
   const bool away =
       (cmd_.X_VE.translation() - X_VE_standoff.translation()).norm() < kRetreatReached_m;

@@ -116,11 +116,11 @@ void VehicleAndTaskRules(const Scenario& s, Rules* r) {
   for (const DmpParamIssue& issue : DmpParamIssues(s.dmp)) {
     r->Add(false, "dmp/" + issue.field, issue.message, [] { return ""; });
   }
-  r->Add(!s.dmp.model.empty() || !s.demonstrations.files.empty() ||
-             s.demonstrations.pilot_count >= 1,
-         "demonstrations/pilot_count",
-         "pilot_count >= 1 when demonstrations.files and dmp.model are empty",
-         [&] { return std::to_string(s.demonstrations.pilot_count); });
+  r->Add(
+      !s.dmp.model.empty() || !s.demonstrations.files.empty() || s.demonstrations.pilot_count >= 1,
+      "demonstrations/pilot_count",
+      "pilot_count >= 1 when demonstrations.files and dmp.model are empty",
+      [&] { return std::to_string(s.demonstrations.pilot_count); });
 }
 
 }  // namespace

@@ -131,10 +131,11 @@ TEST(DemonstrationIo, ScenarioFilesResolveAgainstTheScenarioFolder) {
     LoadScenarioFile(none, options);
     FAIL() << "no exception";
   } catch (const ScenarioError& e) {
-    EXPECT_THAT(e.what(), HasSubstr(none.string() +
-                                    ": /demonstrations/pilot_count: "
-                                    "expected pilot_count >= 1 when demonstrations.files and dmp.model "
-                                    "are empty, got 0"));
+    EXPECT_THAT(e.what(),
+                HasSubstr(none.string() +
+                          ": /demonstrations/pilot_count: "
+                          "expected pilot_count >= 1 when demonstrations.files and dmp.model "
+                          "are empty, got 0"));
   }
 }
 
