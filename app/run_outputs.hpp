@@ -1,7 +1,7 @@
 #pragma once
-// The files of one run (DESIGN.md, "Outputs"): trajectory.csv and events.jsonl are streamed
-// while the run goes, metrics.json, scenario.resolved.json and timing.json written at the end.
-// Every file is atomic (app/atomic_file.hpp); all but timing.json are byte-reproducible.
+// The files of one run (docs/architecture.md, "Outputs"): trajectory.csv and events.jsonl are
+// streamed while the run goes, metrics.json, scenario.resolved.json and timing.json written at the
+// end. Every file is atomic (app/atomic_file.hpp); all but timing.json are byte-reproducible.
 #include <array>
 #include <filesystem>
 #include <memory>

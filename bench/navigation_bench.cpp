@@ -1,5 +1,5 @@
-// Cost of the navigation filter (DESIGN.md, "Costs": EKF predict + landmark update ~1-2 us):
-// prediction, each update with the panel landmark in the state, the valve estimate, and one
+// Cost of the navigation filter (docs/architecture.md, "Costs": EKF predict + landmark update ~1-2
+// us): prediction, each update with the panel landmark in the state, the valve estimate, and one
 // second of the navigation stage (sensors + detection model + navigator) at the default rates.
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,6 @@
 #pragma once
-// Frames, poses and angle conventions shared by every layer (DESIGN.md, "Frames and units").
+// Frames, poses and angle conventions shared by every layer (docs/architecture.md, "Frames and
+// units").
 //
 //   W  world, NED: x north, y east, z down.
 //   B  vehicle body (SNAME): x forward, y starboard, z down; origin at the centre of buoyancy.

@@ -1,7 +1,7 @@
 #pragma once
-// The autonomous intervention of one episode (paper Sec. II-III; DESIGN.md loop step 8): the
-// task state machine that, each control tick, turns the navigation's estimates into arm and
-// vehicle commands through the hierarchical controller.
+// The autonomous intervention of one episode (paper Sec. II-III; docs/architecture.md, loop step 7
+// and "The intervention"): the task state machine that, each control tick, turns the navigation's
+// estimates into arm and vehicle commands through the hierarchical controller.
 //
 //   wait_for_valve  until navigation has the panel landmark (the valve pose): station keeping,
 //                   turned toward the panel's charted place (panel.position_W_m) so that a
@@ -154,7 +154,7 @@ class Intervention {
   double jaw_angle_rad_ = 0.0;         // turn: the jaws' last angle about z of R_WV_turn_
   double turned_rad_ = 0.0;            // turn: the valve's turn so far, measured through the grasp
   double turn_settled_since_s_ = -1.0;
-  std::optional<Pose3> X_WV_last_;     // the latest valve estimate seen
+  std::optional<Pose3> X_WV_last_;  // the latest valve estimate seen
   int retries_left_ = 0;
   Vec3 grasp_offset_sum_m_ = Vec3::Zero();  // grasp: estimated p_VE summed over the closing
   double grasp_angle_sum_rad_ = 0.0;        // ... and the jaws' angle error

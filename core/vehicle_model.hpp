@@ -1,5 +1,5 @@
 #pragma once
-// Vehicle parameters: the Girona500 as modelled for UWSim in the PANDORA era (DESIGN.md,
+// Vehicle parameters: the Girona500 as modelled for UWSim in the PANDORA era (docs/architecture.md,
 // "Reference numbers"). Body frame B: x forward, y starboard, z down, origin at the centre of
 // buoyancy. Immutable after load. How the simulation uses them (core/hydrodynamics.hpp):
 //   - buoyancy: net_buoyancy_N is buoyancy minus the *total* weight of vehicle and arm, so 0
@@ -40,10 +40,11 @@ struct ThrusterParams {
     a->Visit("time_constant_s", &time_constant_s,
              {.doc = "first-order lag command -> thrust, s", .min = 0.0});
     a->Visit("noise_std_N", &noise_std_N, {.doc = "white thrust noise std, N", .min = 0.0});
-    a->Check(!name.empty() && name.size() <= 32 &&
-                 name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos,
-             "name", "1-32 characters of a-z, 0-9 and _ (it names a trajectory column)",
-             [&] { return Cat("\"", name.substr(0, 40), "\""); });
+    a->Check(
+        !name.empty() && name.size() <= 32 &&
+            name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos,
+        "name", "1-32 characters of a-z, 0-9 and _ (it names a trajectory column)",
+        [&] { return Cat("\"", name.substr(0, 40), "\""); });
     a->Check(std::abs(direction_B.norm() - 1.0) <= 1e-6, "direction_B", "a unit vector",
              [&] { return Cat("norm ", FormatNumber(direction_B.norm())); });
   }
@@ -53,32 +54,34 @@ struct ThrusterParams {
 std::vector<ThrusterParams> Girona500Thrusters();
 
 struct VehicleParams {
-  double mass_kg = 98.0;                             // rigid-body (dry) mass
-  Vec3 inertia_kgm2 = Vec3(8.0, 8.0, 8.0);           // principal inertia about G, in B axes
-  Vec3 p_BoG_B_m = Vec3(0.0, 0.0, 0.05);             // centre of gravity below the buoyancy centre
-  double net_buoyancy_N = 0.0;                       // buoyancy minus the weight of vehicle + arm
-  bool trim_for_arm = true;                          // move G horizontally so the vehicle floats level
-  Vec3 added_mass_kg = Vec3(49.0, 49.0, 49.0);       // surge, sway, heave added mass
-  Vec3 added_inertia_kgm2 = Vec3(0.0, 0.0, 0.0);     // roll, pitch, yaw added inertia
-  std::vector<double> linear_damping{0, 0, 0, 130, 130, 130};     // N/(m/s), N m/(rad/s)
+  double mass_kg = 98.0;                          // rigid-body (dry) mass
+  Vec3 inertia_kgm2 = Vec3(8.0, 8.0, 8.0);        // principal inertia about G, in B axes
+  Vec3 p_BoG_B_m = Vec3(0.0, 0.0, 0.05);          // centre of gravity below the buoyancy centre
+  double net_buoyancy_N = 0.0;                    // buoyancy minus the weight of vehicle + arm
+  bool trim_for_arm = true;                       // move G horizontally so the vehicle floats level
+  Vec3 added_mass_kg = Vec3(49.0, 49.0, 49.0);    // surge, sway, heave added mass
+  Vec3 added_inertia_kgm2 = Vec3(0.0, 0.0, 0.0);  // roll, pitch, yaw added inertia
+  std::vector<double> linear_damping{0, 0, 0, 130, 130, 130};           // N/(m/s), N m/(rad/s)
   std::vector<double> quadratic_damping{148, 148, 148, 180, 180, 180};  // N/(m/s)^2, ...
   std::vector<ThrusterParams> thrusters = Girona500Thrusters();
   double water_density_kg_m3 = 1025.0;
   double gravity_m_s2 = 9.81;
   // Collision geometry: three hulls (capsules along x_B), two upper ones at y = +-lateral,
   // z = -vertical and a lower one at y = 0, z = +vertical; ~1.5 x 1.0 x 1.0 m overall.
-  double hull_length_m = 1.4;     // tip to tip
+  double hull_length_m = 1.4;  // tip to tip
   double hull_radius_m = 0.15;
   double hull_lateral_m = 0.3;
   double hull_vertical_m = 0.25;
-  Vec3 initial_position_W_m = Vec3(0.0, 0.0, 5.0);   // B origin in W (NED), m
-  Vec3 initial_rpy_deg = Vec3(0.0, 0.0, 0.0);        // roll, pitch, yaw of B in W, deg
+  Vec3 initial_position_W_m = Vec3(0.0, 0.0, 5.0);  // B origin in W (NED), m
+  Vec3 initial_rpy_deg = Vec3(0.0, 0.0, 0.0);       // roll, pitch, yaw of B in W, deg
 
   template <class A>
   void Serialize(A* a) {
-    a->Visit("mass_kg", &mass_kg, {.doc = "rigid-body mass, kg", .min = 0.0, .exclusive_min = true});
+    a->Visit("mass_kg", &mass_kg,
+             {.doc = "rigid-body mass, kg", .min = 0.0, .exclusive_min = true});
     a->Visit("inertia_kgm2", &inertia_kgm2,
-             {.doc = "principal inertia about the centre of gravity (B axes), kg m^2", .min = 0.0,
+             {.doc = "principal inertia about the centre of gravity (B axes), kg m^2",
+              .min = 0.0,
               .exclusive_min = true});
     a->Visit("p_BoG_B_m", &p_BoG_B_m,
              {.doc = "centre of gravity relative to the centre of buoyancy (B origin), m"});
@@ -92,18 +95,22 @@ struct VehicleParams {
     a->Visit("added_inertia_kgm2", &added_inertia_kgm2,
              {.doc = "added inertia on roll, pitch, yaw, kg m^2", .min = 0.0});
     a->Visit("linear_damping", &linear_damping,
-             {.doc = "linear damping on (u, v, w, p, q, r): N/(m/s) and N m/(rad/s)", .min = 0.0,
+             {.doc = "linear damping on (u, v, w, p, q, r): N/(m/s) and N m/(rad/s)",
+              .min = 0.0,
               .fixed_size = true});
     a->Visit("quadratic_damping", &quadratic_damping,
              {.doc = "quadratic damping on (u, v, w, p, q, r): N/(m/s)^2 and N m/(rad/s)^2",
-              .min = 0.0, .fixed_size = true});
+              .min = 0.0,
+              .fixed_size = true});
     a->Visit("thrusters", &thrusters,
              {.doc = "thruster layout (default: Girona500's five)", .max_items = 32});
     a->Visit("water_density_kg_m3", &water_density_kg_m3,
              {.doc = "sea water density, kg/m^3", .min = 900.0, .max = 1100.0});
     a->Visit("gravity_m_s2", &gravity_m_s2, {.doc = "gravity, m/s^2", .min = 0.0});
     a->Visit("hull_length_m", &hull_length_m,
-             {.doc = "collision hulls: length along x_B, tip to tip, m", .min = 0.0, .exclusive_min = true});
+             {.doc = "collision hulls: length along x_B, tip to tip, m",
+              .min = 0.0,
+              .exclusive_min = true});
     a->Visit("hull_radius_m", &hull_radius_m,
              {.doc = "collision hulls: radius, m", .min = 0.0, .exclusive_min = true});
     a->Visit("hull_lateral_m", &hull_lateral_m,
@@ -127,7 +134,8 @@ struct VehicleParams {
     for (std::size_t i = 0; i < thrusters.size(); ++i) {
       bool unique = true;
       for (std::size_t j = 0; j < i; ++j) unique = unique && thrusters[j].name != thrusters[i].name;
-      a->Check(unique, Cat("thrusters/", std::to_string(i), "/name"), "a name no other thruster has",
+      a->Check(unique, Cat("thrusters/", std::to_string(i), "/name"),
+               "a name no other thruster has",
                [&] { return Cat("\"", thrusters[i].name, "\" again"); });
     }
   }

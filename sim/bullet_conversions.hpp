@@ -28,12 +28,18 @@ inline Mat3 FromBt(const btMatrix3x3& m) {
 }
 
 /// Bullet quaternions are (x, y, z, w); Eigen's constructor takes (w, x, y, z).
-inline btQuaternion ToBt(const Eigen::Quaterniond& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
+inline btQuaternion ToBt(const Eigen::Quaterniond& q) {
+  return btQuaternion(q.x(), q.y(), q.z(), q.w());
+}
 inline Eigen::Quaterniond FromBt(const btQuaternion& q) {
   return Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
 }
 
-inline btTransform ToBt(const Pose3& X) { return btTransform(ToBt(Mat3(X.linear())), ToBt(Vec3(X.translation()))); }
-inline Pose3 FromBt(const btTransform& t) { return MakePose(FromBt(t.getBasis()), FromBt(t.getOrigin())); }
+inline btTransform ToBt(const Pose3& X) {
+  return btTransform(ToBt(Mat3(X.linear())), ToBt(Vec3(X.translation())));
+}
+inline Pose3 FromBt(const btTransform& t) {
+  return MakePose(FromBt(t.getBasis()), FromBt(t.getOrigin()));
+}
 
 }  // namespace valvesim

@@ -19,15 +19,15 @@ namespace valvesim {
 
 struct GraspCheck {
   bool ok = false;
-  int valve = -1;                    // index of the nearest valve, -1 if there is none
-  std::string failed;                // "" when ok, else "position" or "angle"
+  int valve = -1;      // index of the nearest valve, -1 if there is none
+  std::string failed;  // "" when ok, else "position" or "angle"
   double position_error_m = 0.0;
   double angle_error_deg = 0.0;
   double approach_error_deg = 0.0;
   double bar_error_deg = 0.0;
   double position_tolerance_m = 0.0;
   double angle_tolerance_deg = 0.0;
-  std::string message;               // one sentence: what held, or which tolerance failed by how much
+  std::string message;  // one sentence: what held, or which tolerance failed by how much
 };
 
 enum class GripperPhase { kOpen, kClosing, kGrasped, kClosedEmpty, kOpening };
@@ -35,10 +35,10 @@ const char* GripperPhaseName(GripperPhase phase);
 
 struct GripperStatus {
   GripperPhase phase = GripperPhase::kOpen;
-  double gap_m = 0.0;        // current jaw gap
-  int grasped_valve = -1;    // valve held, -1 if none
-  bool has_check = false;    // a close has reached the cross-bar width since the start
-  GraspCheck last_check;     // the grasp test of the last close (valid when has_check)
+  double gap_m = 0.0;      // current jaw gap
+  int grasped_valve = -1;  // valve held, -1 if none
+  bool has_check = false;  // a close has reached the cross-bar width since the start
+  GraspCheck last_check;   // the grasp test of the last close (valid when has_check)
 };
 
 /// Evaluates a grasp of the nearest of the valves at X_WV (one pose per valve, W).

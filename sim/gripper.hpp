@@ -7,8 +7,8 @@
 // constraint locks the valve's link to the wrist in their relative pose at that instant (no
 // snapping) and the jaws stop on the bar; otherwise the jaws close on nothing and a
 // "grasp_failed" event says which tolerance failed by how much. The jaws never collide with
-// valve handles (sim/bullet_world.hpp says why); they do collide with the panel. Opening releases the valve at once. The grasp transmits up to
-// hold_force_N (and as many N m); beyond, it slips.
+// valve handles (sim/bullet_world.hpp says why); they do collide with the panel. Opening releases
+// the valve at once. The grasp transmits up to hold_force_N (and as many N m); beyond, it slips.
 #include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
 
 #include <memory>

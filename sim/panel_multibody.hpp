@@ -40,7 +40,9 @@ class PanelMultibody {
   Pose3 X_WV(int k) const;
 
   /// Adds an external torque about z_V of valve k for the coming step.
-  void AddValveTorque(int k, double torque_Nm) { pending_torque_[static_cast<std::size_t>(k)] += torque_Nm; }
+  void AddValveTorque(int k, double torque_Nm) {
+    pending_torque_[static_cast<std::size_t>(k)] += torque_Nm;
+  }
   /// Applies the viscous friction and the pending torques for the coming step.
   void ApplyLoads();
 

@@ -1,6 +1,6 @@
 #pragma once
-// The camera tick's perception hook (DESIGN.md loop step 5): what the loop calls to turn the
-// scene the camera sees into a panel detection. Two implementations:
+// The camera tick's perception hook (docs/architecture.md, loop step 5): what the loop calls to
+// turn the scene the camera sees into a panel detection. Two implementations:
 //   - the rendered pipeline (OSMesa + ORB + Hough), in vision/, adapted in app/ because sim/
 //     does not link vision;
 //   - ModelPerception (camera.mode "model"): detections drawn from a noise model of the true

@@ -1,6 +1,6 @@
 #pragma once
-// The metrics of one run (DESIGN.md, "Metrics contract"). A value stays empty ("not run",
-// written as null) until the capability that fills it exists in the run.
+// The metrics of one run (docs/architecture.md, "Metrics contract"). A value stays empty ("not
+// run", written as null) until the capability that fills it exists in the run.
 #include <cstdint>
 #include <optional>
 #include <string>

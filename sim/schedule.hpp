@@ -1,6 +1,7 @@
 #pragma once
-// The loop's fixed order of stages (DESIGN.md, "The loop") and their periods in physics steps.
-// A stage runs on step n when n % period == 0; stages due on the same step run in enum order.
+// The loop's fixed order of stages (docs/architecture.md, "The loop") and their periods in physics
+// steps. A stage runs on step n when n % period == 0; stages due on the same step run in enum
+// order.
 #include <array>
 #include <cstdint>
 

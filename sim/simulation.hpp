@@ -1,6 +1,6 @@
 #pragma once
-// The fixed-step loop (DESIGN.md, "The loop"): owns time and runs, on every physics step, the
-// stages due on it in the fixed order of sim/schedule.hpp:
+// The fixed-step loop (docs/architecture.md, "The loop"): owns time and runs, on every physics
+// step, the stages due on it in the fixed order of sim/schedule.hpp:
 //   perturbations -> hydrodynamics -> physics      World (Bullet)
 //   sensors                                          IMU, DVL, depth samples of the truth
 //   camera                                           Perception -> panel detection
@@ -44,8 +44,8 @@ struct EpisodeSpec {
 };
 
 struct SimulationHooks {
-  RunObserver* observer = nullptr;   // may be null
-  WallClock* clock = nullptr;        // may be null: no per-stage timing
+  RunObserver* observer = nullptr;  // may be null
+  WallClock* clock = nullptr;       // may be null: no per-stage timing
   // The camera's perception. Null: camera.mode "model" builds ModelPerception; "off" has none;
   // "render" needs one (the app passes the vision pipeline), else the constructor throws, except
   // in a passive episode, which then runs without a camera.
@@ -114,8 +114,8 @@ class Simulation {
 
   SensorReadings readings_;
   PanelDetection detection_;
-  bool camera_ticked_ = false;   // a camera tick happened this step (navigation consumes it)
-  bool has_detection_ = false;   // ... and it produced a detection
+  bool camera_ticked_ = false;  // a camera tick happened this step (navigation consumes it)
+  bool has_detection_ = false;  // ... and it produced a detection
   bool detected_ = false;
   double control_dt_s_ = 0.0;
 
@@ -128,7 +128,7 @@ class Simulation {
   bool was_grasped_ = false;
   double nav_error_sq_sum_ = 0.0;
   std::int64_t nav_error_count_ = 0;
-  std::vector<double> reach_tau_s_;      // phase time and true p_VE during the DMP reach
+  std::vector<double> reach_tau_s_;  // phase time and true p_VE during the DMP reach
   std::vector<Vec3> reach_p_VE_V_m_;
   std::vector<Event> events_;
   std::vector<std::string> columns_;

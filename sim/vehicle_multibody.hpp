@@ -51,7 +51,7 @@ class VehicleMultibody {
   // --- mass facts ---
   const Pose3& X_BBt() const { return X_BBt_; }
   const Vec3& p_BoG_B() const { return p_BoG_B_; }  // the (trimmed) centre of gravity in use
-  double total_mass_kg() const;                      // hull + added + links
+  double total_mass_kg() const;                     // hull + added + links
   /// Centre of the inertial mass (hull rigid + added at C, links at their CoMs), W.
   Vec3 system_com_W() const;
   /// Linear momentum of the same masses, W, kg m/s.
@@ -78,7 +78,7 @@ class VehicleMultibody {
   Pose3 X_BBt_ = Pose3::Identity();
   Pose3 X_BtB_ = Pose3::Identity();
   Vec3 p_BoG_B_ = Vec3::Zero();
-  std::array<Vec3, 4> link_com_L_{};   // CoM of link i in L_i
+  std::array<Vec3, 4> link_com_L_{};  // CoM of link i in L_i
   std::array<double, 4> link_mass_{};
   Vec3 tool_offset_L3_ = Vec3::Zero();
   GripperParams gripper_;

@@ -67,10 +67,10 @@ struct VehicleState {
 /// Contact statistics between the robot (vehicle, arm, jaws) and the panel and valves. An
 /// impulse is the sum of the normal impulses of one pair of parts in one physics step.
 struct ContactStats {
-  double max_impulse_Ns = 0.0;             // largest so far
-  double last_step_max_impulse_Ns = 0.0;   // largest in the last step
-  std::int64_t events = 0;                 // "contact" events so far
-  int pairs_in_contact = 0;                // pairs with any impulse in the last step
+  double max_impulse_Ns = 0.0;            // largest so far
+  double last_step_max_impulse_Ns = 0.0;  // largest in the last step
+  std::int64_t events = 0;                // "contact" events so far
+  int pairs_in_contact = 0;               // pairs with any impulse in the last step
 };
 
 /// A pair of a robot part and a panel part whose collision shapes touch or overlap.
@@ -120,21 +120,21 @@ class World {
   std::int64_t step_index() const;
   double time_s() const;
   VehicleState vehicle() const;
-  ArmJoints joint_angles() const;   // rad
-  ArmJoints joint_rates() const;    // rad/s
+  ArmJoints joint_angles() const;  // rad
+  ArmJoints joint_rates() const;   // rad/s
   /// Tool centre point E in W, from the simulated wrist (equals X_WB * X_BA * X_AE(q)).
   Pose3 X_WE() const;
   int num_valves() const;
   double valve_angle_rad(int k) const;  // cross-bar angle from x_P about z_P (continuous)
   double valve_rate_rad_s(int k) const;
-  Pose3 X_WV(int k) const;              // valve frame V_k in W at its present angle
+  Pose3 X_WV(int k) const;  // valve frame V_k in W at its present angle
   const GripperStatus& gripper() const;
   /// The grasp test on the present poses, without acting (sim/grasp.hpp).
   GraspCheck CheckGrasp() const;
   int num_thrusters() const;
   std::span<const double> thruster_commands() const;
-  std::span<const double> thrusts_N() const;   // thrust acting now, N
-  Vec3 current_W() const;                       // water velocity in the last step, m/s
+  std::span<const double> thrusts_N() const;  // thrust acting now, N
+  Vec3 current_W() const;                     // water velocity in the last step, m/s
   /// Whether the camera sees nothing in this step (scenario.camera_occlusions).
   bool camera_occluded() const;
   const ContactStats& contact_stats() const;
@@ -148,8 +148,8 @@ class World {
   void DrainEvents(std::vector<Event>* out);
 
   // --- mass and hydrostatics facts (constant) ---
-  double weight_N() const;        // vehicle + arm
-  double buoyancy_N() const;      // hull + arm links
+  double weight_N() const;           // vehicle + arm
+  double buoyancy_N() const;         // hull + arm links
   Vec3 centre_of_gravity_B() const;  // the vehicle's G in use (after trim), B
   double inertial_mass_kg() const;   // rigid + added + arm links
   /// Centre of the inertial masses (hull rigid + added mass, arm links), W, m.
