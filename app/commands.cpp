@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include "app/atomic_file.hpp"
@@ -247,6 +248,7 @@ int ValidateOverrideSets(const std::vector<fs::path>& files,
   std::istringstream lines(ReadTextFile(sets_file));
   int rc = kExitSuccess;
   int count = 0;
+  std::set<std::string> inputs_checked;
   std::string line;
   for (int n = 1; std::getline(lines, line); ++n) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -266,7 +268,20 @@ int ValidateOverrideSets(const std::vector<fs::path>& files,
     ++count;
     for (const auto& file : files) {
       try {
-        LoadScenarioFile(file, MakeLoadOptions(sets, std::nullopt));
+        // As validate (and run) check: the fields, the initial state, then the files it names;
+        // the files' checks (a DMP learned, a template's features) once per distinct set of the
+        // overrides that can change them.
+        const Scenario scenario = LoadSimulatedScenario(file, MakeLoadOptions(sets, std::nullopt));
+        std::string key = file.string();
+        for (const std::string& set : sets) {
+          const std::string_view pointer = std::string_view(set).substr(set.starts_with('/'));
+          for (const char* section : {"demonstrations", "dmp", "panel", "camera", "vision"}) {
+            if (pointer.starts_with(section)) key += "\n" + set;
+          }
+        }
+        if (inputs_checked.insert(key).second) {
+          CheckScenarioInputs(scenario, file.string(), {.camera = RendersCamera(scenario)});
+        }
       } catch (const ScenarioError& e) {
         std::istringstream message(e.what());
         for (std::string m; std::getline(message, m);) out << where << m << "\n";

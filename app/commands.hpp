@@ -66,7 +66,8 @@ int ValidateCommand(const std::vector<std::filesystem::path>& files,
 /// validate --sets-file: every non-blank line of `sets_file` is one set of overrides (a JSON
 /// array of "pointer=value" strings, as --set takes them, applied after `overrides`), checked
 /// against every file in one process (a sweep's episodes). Each error line is prefixed with
-/// "SETS_FILE:LINE: ". A line that is not such an array is a UsageError.
+/// "SETS_FILE:LINE: ". Each set is checked as validate checks (fields, the initial state, the
+/// files the scenario names). A line that is not such an array is a UsageError.
 int ValidateOverrideSets(const std::vector<std::filesystem::path>& files,
                          const std::vector<std::string>& overrides,
                          const std::filesystem::path& sets_file, std::ostream& out);

@@ -112,6 +112,8 @@ TEST(Cli, ValidateChecksManySetsOfOverridesInOneProcess) {
   const auto bad = dir.Write("bad.jsonl", R"(["camera/mode=model"]
 ["vehicle/mas_kg=100"]
 ["vehicle/mass_kg=-1", "task/valve_index=7"]
+["vehicle/initial_position_W_m/0=0.25"]
+["demonstrations/files/0=missing.csv"]
 )");
   r = Cli("validate " + nominal + " --set camera/mode=model --sets-file " + bad.string());
   EXPECT_EQ(r.exit_code, 2);
@@ -121,6 +123,12 @@ TEST(Cli, ValidateChecksManySetsOfOverridesInOneProcess) {
   EXPECT_THAT(r.output, HasSubstr("/vehicle/mass_kg: expected a number in (0, 1e+06], got -1"));
   EXPECT_THAT(r.output, HasSubstr("/task/valve_index: expected valve_index < the number of "
                                   "panel.valves, got 7 of 4"));
+  // As validate: the initial state (the arm in the panel) and the files the scenario names.
+  EXPECT_THAT(r.output, HasSubstr("bad.jsonl:4: " + nominal +
+                                  ": /vehicle/initial_position_W_m: the initial state is in "
+                                  "contact: arm_wrist touches panel"));
+  EXPECT_THAT(r.output, HasSubstr("bad.jsonl:5: " + nominal +
+                                  " (with --set): /demonstrations/files/0: file not found"));
   EXPECT_THAT(r.output, ::testing::Not(HasSubstr("bad.jsonl:1:")));
   const auto broken = dir.Write("broken.jsonl", "{\"camera/mode\": \"model\"}\n");
   r = Cli("validate " + nominal + " --sets-file " + broken.string());
