@@ -105,7 +105,8 @@ bool LooksLikeJson(const std::string& text) {
          (c >= '0' && c <= '9');
 }
 
-void ApplyOverride(Json* resolved, const std::string& assignment) {
+// Applies one --set; false when its pointer names no field of `resolved` (nothing changed).
+bool TryOverride(Json* resolved, const std::string& assignment) {
   const std::string source = "--set " + assignment;
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -136,8 +137,29 @@ void ApplyOverride(Json* resolved, const std::string& assignment) {
   } catch (const Json::exception&) {
     exists = false;  // e.g. an array index with a leading zero
   }
-  if (!exists) throw ScenarioError(source, {{pointer, "no such field in the scenario"}});
+  if (!exists) return false;
   (*resolved)[ptr] = std::move(value);
+  return true;
+}
+
+// `j` with every field an earlier --set left out at its default (the items of an array it
+// set, say), so that a later --set can name them; unchanged when `j` does not read cleanly
+// (the final read reports its problems, and no rejected value may turn into a default).
+Json WithDefaults(const Json& j, const fs::path& base_dir) {
+  std::vector<LoadError> errors;
+  Scenario s;
+  JsonReader reader(base_dir, &errors);
+  reader.Read(j, &s);
+  return errors.empty() ? ScenarioToJson(s) : j;
+}
+
+void ApplyOverride(Json* resolved, const std::string& assignment, const fs::path& base_dir) {
+  if (TryOverride(resolved, assignment)) return;
+  *resolved = WithDefaults(*resolved, base_dir);
+  if (TryOverride(resolved, assignment)) return;
+  std::string pointer = assignment.substr(0, assignment.find('='));
+  if (!pointer.starts_with('/')) pointer = "/" + pointer;
+  throw ScenarioError("--set " + assignment, {{pointer, "no such field in the scenario"}});
 }
 
 // A demonstration "file" that is the scenario itself parses as neither.
@@ -197,7 +219,7 @@ Scenario LoadScenarioJson(const Json& j, const std::string& source, const fs::pa
   Scenario s = ReadStrict(j, source, base_dir, options.data_dir);
   if (!options.overrides.empty()) {
     Json resolved = ScenarioToJson(s);
-    for (const auto& o : options.overrides) ApplyOverride(&resolved, o);
+    for (const auto& o : options.overrides) ApplyOverride(&resolved, o, base_dir);
     s = ReadStrict(resolved, source + " (with --set)", base_dir, options.data_dir);
   }
   if (options.override_seed) s.seed = options.seed;

@@ -63,8 +63,9 @@ TEST_F(ScenarioIoTest, UnknownKeyIsNamedWithItsPathAndASuggestion) {
 }
 
 TEST_F(ScenarioIoTest, WrongTypeSaysWhatWasExpectedAndFound) {
-  EXPECT_THAT(ErrorOf(R"({"sim": {"duration_s": "long"}})"),
-              HasSubstr("/sim/duration_s: expected a number in (0, 36000], got the string \"long\""));
+  EXPECT_THAT(
+      ErrorOf(R"({"sim": {"duration_s": "long"}})"),
+      HasSubstr("/sim/duration_s: expected a number in (0, 36000], got the string \"long\""));
   EXPECT_THAT(ErrorOf(R"({"task": {"valve_index": 1.5}})"),
               HasSubstr("/task/valve_index: expected an integer in [0, 1e+06], got 1.5"));
   EXPECT_THAT(ErrorOf(R"({"arm": {"roll": {"continuous": 1}}})"),
@@ -74,12 +75,14 @@ TEST_F(ScenarioIoTest, WrongTypeSaysWhatWasExpectedAndFound) {
 }
 
 TEST_F(ScenarioIoTest, OutOfRangeValuesAreRejected) {
-  EXPECT_THAT(ErrorOf(R"({"perturbations": [{"start_s": 1, "duration_s": -2, "force_N": [1, 0, 0]}]})"),
-              HasSubstr("/perturbations/0/duration_s: expected a number in (0, 1e+06], got -2"));
+  EXPECT_THAT(
+      ErrorOf(R"({"perturbations": [{"start_s": 1, "duration_s": -2, "force_N": [1, 0, 0]}]})"),
+      HasSubstr("/perturbations/0/duration_s: expected a number in (0, 1e+06], got -2"));
   EXPECT_THAT(ErrorOf(R"({"vehicle": {"inertia_kgm2": [8, 0, 8]}})"),
               HasSubstr("/vehicle/inertia_kgm2/1: expected a number in (0, 1e+06], got 0"));
-  EXPECT_THAT(ErrorOf(R"({"vehicle": {"linear_damping": [1, 2, 3]}})"),
-              HasSubstr("/vehicle/linear_damping: expected an array of 6 numbers, got an array of 3"));
+  EXPECT_THAT(
+      ErrorOf(R"({"vehicle": {"linear_damping": [1, 2, 3]}})"),
+      HasSubstr("/vehicle/linear_damping: expected an array of 6 numbers, got an array of 3"));
   EXPECT_THAT(ErrorOf(R"({"current": {"model": "tidal"}})"),
               HasSubstr("/current/model: expected one of \"none\", \"constant\", \"step\", "
                         "\"gauss_markov\", got the string \"tidal\""));
@@ -87,7 +90,9 @@ TEST_F(ScenarioIoTest, OutOfRangeValuesAreRejected) {
 
 TEST_F(ScenarioIoTest, NanThroughAnOverrideIsRejected) {
   options_.overrides = {"vehicle/mass_kg=NaN"};
-  EXPECT_THAT(ErrorOf("{}"), HasSubstr("/vehicle/mass_kg: expected a number in (0, 1e+06], got the string \"NaN\""));
+  EXPECT_THAT(
+      ErrorOf("{}"),
+      HasSubstr("/vehicle/mass_kg: expected a number in (0, 1e+06], got the string \"NaN\""));
 }
 
 TEST_F(ScenarioIoTest, MissingReferencedFileIsNamed) {
@@ -97,7 +102,8 @@ TEST_F(ScenarioIoTest, MissingReferencedFileIsNamed) {
 }
 
 TEST_F(ScenarioIoTest, SyntaxErrorGivesLineAndColumn) {
-  EXPECT_THAT(ErrorOf("{\n  \"seed\": 1,\n}"), HasSubstr("s.json: invalid JSON: parse error at line 3, column 1"));
+  EXPECT_THAT(ErrorOf("{\n  \"seed\": 1,\n}"),
+              HasSubstr("s.json: invalid JSON: parse error at line 3, column 1"));
 }
 
 TEST_F(ScenarioIoTest, EveryMistakeIsReportedNotOnlyTheFirst) {
@@ -109,7 +115,8 @@ TEST_F(ScenarioIoTest, EveryMistakeIsReportedNotOnlyTheFirst) {
     ASSERT_EQ(e.errors().size(), 4u) << e.what();
     EXPECT_THAT(e.what(), HasSubstr("/vehicle/mass_kg"));
     EXPECT_THAT(e.what(), HasSubstr("/sim/foo: unknown key"));
-    EXPECT_THAT(e.what(), HasSubstr("/camera/rate_hz: expected a rate that divides the physics rate"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("/camera/rate_hz: expected a rate that divides the physics rate"));
     EXPECT_THAT(e.what(), HasSubstr("/task/valve_index: expected valve_index < the number of "
                                     "panel.valves, got 9 of 4"));
   }
@@ -119,8 +126,10 @@ TEST_F(ScenarioIoTest, CrossFieldChecksNameTheirPath) {
   EXPECT_THAT(ErrorOf(R"({"arm": {"elbow": {"initial_rad": 2.0}}})"),
               HasSubstr("/arm/elbow/initial_rad: expected min_rad <= initial_rad <= max_rad "
                         "(unless continuous), got 2 outside [-1.22, 0.645]"));
-  EXPECT_THAT(ErrorOf(R"({"perturbations": [{"type": "impulse", "impulse_Ns": [1,0,0], "force_N": [1,0,0]}]})"),
-              HasSubstr("/perturbations/0/force_N: expected no force_N on a push of type \"impulse\""));
+  EXPECT_THAT(
+      ErrorOf(
+          R"({"perturbations": [{"type": "impulse", "impulse_Ns": [1,0,0], "force_N": [1,0,0]}]})"),
+      HasSubstr("/perturbations/0/force_N: expected no force_N on a push of type \"impulse\""));
   EXPECT_THAT(ErrorOf(R"({"vehicle": {"added_mass_kg": [49, 60, 49]}})"),
               HasSubstr("/vehicle/added_mass_kg: expected equal values on the three axes "
                         "(isotropic added mass), got [49, 60, 49]"));
@@ -164,6 +173,24 @@ TEST_F(ScenarioIoTest, OverridesSetAnyResolvedFieldAndRejectUnknownOnes) {
   EXPECT_THAT(ErrorOf("{}"), HasSubstr("expected path=value"));
 }
 
+TEST_F(ScenarioIoTest, ALaterOverrideNamesTheDefaultsOfAnEarlierOne) {
+  // A sweep sets the pushes, then draws each one's time and impulse.
+  options_.overrides = {R"(perturbations=[{"type": "impulse"}, {"type": "impulse"}])",
+                        "perturbations/1/start_s=12.5", "perturbations/1/impulse_Ns=[3,4,0]"};
+  const Scenario s = Load("{}");
+  ASSERT_EQ(s.perturbations.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.perturbations[1].start_s, 12.5);
+  EXPECT_DOUBLE_EQ(s.perturbations[1].impulse_Ns.y(), 4.0);
+  EXPECT_DOUBLE_EQ(s.perturbations[0].start_s, PushParams{}.start_s);
+  // A rejected value is never replaced by its default on the way.
+  options_.overrides = {"vehicle/mass_kg=-1", R"(perturbations=[{"type": "impulse"}])",
+                        "perturbations/0/start_s=3"};
+  EXPECT_THAT(ErrorOf("{}"), HasSubstr("--set perturbations/0/start_s=3: /perturbations/0/start_s: "
+                                       "no such field"));
+  options_.overrides = {R"(perturbations=[{"type": "impulse"}])", "perturbations/1/start_s=3"};
+  EXPECT_THAT(ErrorOf("{}"), HasSubstr("/perturbations/1/start_s: no such field"));
+}
+
 TEST_F(ScenarioIoTest, SeedOptionWins) {
   options_.override_seed = true;
   options_.seed = 1234;
@@ -171,7 +198,8 @@ TEST_F(ScenarioIoTest, SeedOptionWins) {
 }
 
 TEST_F(ScenarioIoTest, ResolvedScenarioReloadsToItself) {
-  const Scenario s = Load(R"({"vehicle": {"mass_kg": 97}, "perturbations": [{"start_s": 3, "force_N": [0, 5, 0]}]})");
+  const Scenario s = Load(
+      R"({"vehicle": {"mass_kg": 97}, "perturbations": [{"start_s": 3, "force_N": [0, 5, 0]}]})");
   const Json resolved = ScenarioToJson(s);
   const Scenario again = LoadScenarioJson(resolved, "resolved", dir_.path(), options_);
   EXPECT_EQ(ScenarioToJson(again).dump(), resolved.dump());
@@ -182,7 +210,6 @@ TEST_F(ScenarioIoTest, ResolvedScenarioReloadsToItself) {
 TEST_F(ScenarioIoTest, UnreadableFileIsAnError) {
   EXPECT_THROW(LoadScenarioFile(dir_.path() / "absent.json", options_), ScenarioError);
 }
-
 
 TEST_F(ScenarioIoTest, StrictJsonAndReferencesToItselfAreErrors) {
   EXPECT_THAT(ErrorOf(R"({"seed": 1, "seed": 2})"), HasSubstr("s.json: /seed: duplicate key"));
