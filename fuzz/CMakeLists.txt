@@ -18,7 +18,8 @@ add_custom_target(valvesim_fuzzers)
 # The parsers and what they call, without the rest of core/ (an instrumented build of
 # everything is slow): the scenario, demonstration and model readers, the rules and the DMP.
 file(GLOB VALVESIM_FUZZ_PARSER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.cpp)
-foreach(_src scenario thruster_allocation dmp dmp_learn panel_model vehicle_model frames
+foreach(_src scenario thruster_allocation dmp dmp_learn dmp_params dmp_preprocess dmp_report
+        panel_model vehicle_model frames
         camera_model)
   list(APPEND VALVESIM_FUZZ_PARSER_SOURCES ${PROJECT_SOURCE_DIR}/core/${_src}.cpp)
 endforeach()

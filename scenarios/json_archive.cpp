@@ -142,7 +142,7 @@ std::string Describe(const Json& j) {
   } else if (j.is_array()) {
     text = "an array of " + std::to_string(j.size());
   } else if (j.is_string()) {
-    text = "the string " + j.dump();
+    text = "the string " + j.dump(-1, ' ', false, Json::error_handler_t::replace);
   } else if (j.is_boolean()) {
     text = j.dump();
   } else {

@@ -124,6 +124,11 @@ bool TryOverride(Json* resolved, const std::string& assignment) {
     throw ScenarioError(source, std::move(errors));
   } else {
     value = text;  // a bare word is a string: --set camera/mode=model
+    try {
+      (void)value.dump();  // every string of a scenario is written out again, as UTF-8
+    } catch (const Json::exception&) {
+      throw ScenarioError(source, {{pointer, "expected UTF-8 text, got invalid bytes"}});
+    }
   }
   Json::json_pointer ptr;
   try {

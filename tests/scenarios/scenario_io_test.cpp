@@ -88,6 +88,14 @@ TEST_F(ScenarioIoTest, OutOfRangeValuesAreRejected) {
                         "\"gauss_markov\", got the string \"tidal\""));
 }
 
+TEST_F(ScenarioIoTest, AnOverrideOfInvalidUtf8IsRejected) {
+  // Found by the override fuzzer: a bare word of invalid bytes could not be written back out.
+  options_.overrides = {"vehicle/mass_kg=\xcf\xcf\xcf\xf1camera"};
+  EXPECT_THAT(ErrorOf("{}"), HasSubstr("/vehicle/mass_kg: expected UTF-8 text, got invalid bytes"));
+  options_.overrides = {"name=\xff"};
+  EXPECT_THAT(ErrorOf("{}"), HasSubstr("/name: expected UTF-8 text"));
+}
+
 TEST_F(ScenarioIoTest, NanThroughAnOverrideIsRejected) {
   options_.overrides = {"vehicle/mass_kg=NaN"};
   EXPECT_THAT(
