@@ -39,8 +39,10 @@
 //     near the movement. pin_goal fixes mu_last at the mean end pose instead of fitting it.
 //  4. Stiffness "learned": per attractor, the h_i-weighted covariance S_i of the residuals
 //     y - mu_i over all samples; W_i = (S_i + regularization I)^-1; the eigenvalues of all W_i
-//     together are mapped linearly from [min, max] onto [kp_min, kp_max] (all equal: kp,
-//     clamped into the range); K_i^P = V_i diag(mapped) V_i^T. "scalar": K_i^P = kp I.
+//     together are mapped linearly from [min, max] onto [kp_floor, kp_max] (all equal: kp,
+//     clamped into the range), kp_floor = max(kp_min, 20 / T^2) (capped at kp_max): the
+//     softest spring's period at most 1.4 T, so movements shorter than ~2 s are followed;
+//     K_i^P = V_i diag(mapped) V_i^T. "scalar": K_i^P = kp I.
 //  5. refit_attractors (learned stiffness only): the attractors are re-solved for the learned
 //     stiffness, i.e. least squares of  sum_i h_i K_i^P mu_i = zdd + kv zd + (sum_i h_i K_i^P) z
 //     (same ridge), so that the mean demonstration is (nearly) a solution of the reproduction

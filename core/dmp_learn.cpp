@@ -103,6 +103,9 @@ std::vector<Mat6> ResidualCovariances(const LearningData& data, const Matrix& H,
   return S;
 }
 
+// kp * T^2 of the softest spring that still follows a movement of duration T, 1/s^2 * s^2.
+constexpr double kFollowingStiffness = 20.0;
+
 // Step 4 of core/dmp.hpp: W_i = (S_i + reg I)^-1, eigenvalues rescaled together.
 std::vector<Mat6> LearnStiffness(const LearningData& data, const Matrix& H, const Matrix& MU,
                                  const DmpParams& p) {
@@ -117,13 +120,18 @@ std::vector<Mat6> LearnStiffness(const LearningData& data, const Matrix& H, cons
     lmin = std::min(lmin, lambda[i].minCoeff());
     lmax = std::max(lmax, lambda[i].maxCoeff());
   }
+  // The softest spring must be able to follow a movement of duration T: a period of at most
+  // 1.4 T, kp >= (2 pi / 1.4 T)^2 ~ 20 / T^2. Only movements shorter than about 2 s raise
+  // kp_min (a 1 s movement with kp_min = 5, a 2.8 s period, strays 1-2.4% after T).
+  const double kp_floor =
+      std::min(p.kp_max, std::max(p.kp_min, kFollowingStiffness / (data.T * data.T)));
   std::vector<Mat6> stiffness(S.size());
   const bool flat = !(lmax - lmin > 1e-12 * lmax);
   for (std::size_t i = 0; i < S.size(); ++i) {
     Vec6 mapped;
     for (int a = 0; a < 6; ++a) {
-      mapped[a] = flat ? std::clamp(p.kp, p.kp_min, p.kp_max)
-                       : p.kp_min + (p.kp_max - p.kp_min) * (lambda[i][a] - lmin) / (lmax - lmin);
+      mapped[a] = flat ? std::clamp(p.kp, kp_floor, p.kp_max)
+                       : kp_floor + (p.kp_max - kp_floor) * (lambda[i][a] - lmin) / (lmax - lmin);
     }
     const Mat6 Ki = V[i] * mapped.asDiagonal() * V[i].transpose();
     stiffness[i] = 0.5 * (Ki + Ki.transpose());  // exactly symmetric

@@ -18,6 +18,7 @@ struct DmpParams {
   std::string kv_mode = "fixed";      // "fixed": kv; "critical": kv = 2 sqrt(kp)
   std::string stiffness = "learned";  // "learned": per-attractor K_i^P; "scalar": K_i^P = kp I
   double kp_min = 5.0;  // learned stiffness eigenvalues are rescaled into [kp_min, kp_max]
+                        // (kp_min raised to 20 / T^2 for short movements, core/dmp.hpp)
   double kp_max = 65.0;
   double regularization = 1e-3;     // added to each residual covariance before inversion
   bool refit_attractors = true;     // re-solve mu_i for the learned K_i^P (see core/dmp.hpp)
@@ -60,9 +61,11 @@ struct DmpParams {
              {.doc = "\"learned\": per-attractor K_i^P from the residual covariance, rescaled "
                      "into [kp_min, kp_max]; \"scalar\": kp I",
               .one_of = {"learned", "scalar"}});
-    a->Visit(
-        "kp_min", &kp_min,
-        {.doc = "smallest learned stiffness eigenvalue, 1/s^2", .min = 0.0, .exclusive_min = true});
+    a->Visit("kp_min", &kp_min,
+             {.doc = "smallest learned stiffness eigenvalue, 1/s^2 (learning raises it to 20 / T^2 "
+                     "for movements shorter than about 2 s)",
+              .min = 0.0,
+              .exclusive_min = true});
     a->Visit(
         "kp_max", &kp_max,
         {.doc = "largest learned stiffness eigenvalue, 1/s^2", .min = 0.0, .exclusive_min = true});

@@ -159,9 +159,9 @@ TEST(DmpSuites, PoseTasksCrossPiAndComeNearGimbalLock) {
 }
 
 // Durations 1-200 s and sizes 2 mm - 3 m, the pick-and-place task scaled in time and space.
-// A movement of 1 s with learned stiffness needs a stiffer softest spring than the default
-// kp_min = 5 1/s^2 (a period of 2.8 s, longer than the movement): with it the 1 s cases reach
-// 0.9-2.4% after T (docs/dmp.md); kp_min = 20 (1.4 s) brings them within 0.4%.
+// With the defaults in every mode: a movement of 1 s with learned stiffness needs a stiffer
+// softest spring than kp_min = 5 1/s^2 (a period of 2.8 s); learning raises it to 20 / T^2
+// (core/dmp.hpp, step 4), without which the 1 s cases strayed 0.9-2.4% after T.
 TEST(DmpSuites, DurationsFromOneToTwoHundredSecondsAndScalesFromMillimetresToMetres) {
   const auto task = testing::PoseTasks()[4];
   for (double T : {1.0, 3.0, 10.0, 200.0}) {
@@ -174,9 +174,7 @@ TEST(DmpSuites, DurationsFromOneToTwoHundredSecondsAndScalesFromMillimetresToMet
       char name[64];
       std::snprintf(name, sizeof(name), "T %g s size %g m", T, size_m);
       for (const Mode& mode : kModes) {
-        DmpParams p = ParamsFor(mode);
-        if (T < 2.0 && p.stiffness == "learned") p.kp_min = 20.0;
-        LearnAndCheck(name, demos, mode, p);
+        LearnAndCheck(name, demos, mode, ParamsFor(mode));
       }
     }
   }
