@@ -1,6 +1,6 @@
 // The filter math alone: chi-square helpers, prediction, each update against a reference Kalman
 // update with finite-difference Jacobians, landmark augmentation, the noise maps against Monte
-// Carlo, Joseph-form safety, gating, the valve composition and the event helpers.
+// Carlo, Joseph-form safety, gating (the navigation around it: navigator_test.cpp).
 #include "core/ekf_slam.hpp"
 
 #include <gtest/gtest.h>
@@ -10,13 +10,16 @@
 #include <functional>
 
 #include "core/rng.hpp"
+#include "navigation_fixture.hpp"
 #include "test_support.hpp"
 
 namespace valvesim {
 namespace {
 
-using MatX = Eigen::MatrixXd;
-using VecX = Eigen::VectorXd;
+using nav_test::Fixture;
+using nav_test::MatX;
+using nav_test::NumericJacobian;
+using nav_test::VecX;
 
 Vec3 RandomVec3(Rng& rng, double s) {
   const double x = rng.Normal(0.0, s), y = rng.Normal(0.0, s), z = rng.Normal(0.0, s);
@@ -28,19 +31,6 @@ Mat3 Exp(const Vec3& v) {
   return a == 0.0 ? Mat3::Identity() : Mat3(Eigen::AngleAxisd(a, v / a).toRotationMatrix());
 }
 
-// Central finite-difference Jacobian of f: R^n -> R^m at x.
-MatX NumericJacobian(const std::function<VecX(const VecX&)>& f, const VecX& x, double h = 1e-6) {
-  const VecX f0 = f(x);
-  MatX J(f0.size(), x.size());
-  for (int i = 0; i < x.size(); ++i) {
-    VecX xp = x, xm = x;
-    xp(i) += h;
-    xm(i) -= h;
-    J.col(i) = (f(xp) - f(xm)) / (2.0 * h);
-  }
-  return J;
-}
-
 // Reference (textbook) Kalman update x+ = x + K y, P+ = (I - K H) P.
 void ReferenceUpdate(const VecX& y, const MatX& H, const MatX& R, VecX* x, MatX* P) {
   const MatX S = H * *P * H.transpose() + R;
@@ -48,37 +38,6 @@ void ReferenceUpdate(const VecX& y, const MatX& H, const MatX& R, VecX* x, MatX*
   *x += K * y;
   *P = (MatX::Identity(x->size(), x->size()) - K * H) * *P;
 }
-
-struct Fixture {
-  NavigationParams nav;
-  SensorParams sensors;
-  Pose3 X_BC = CameraParams{}.X_BC();
-  Mat3 R_WB = RotationFromRpy(0.05, -0.03, 0.4);
-  Vec3 p_WB = Vec3(0.2, -0.1, 5.0);
-  Vec3 v_WB = Vec3(0.1, 0.05, -0.02);
-  Vec3 p_WP = Vec3(1.6, 0.5, 5.5);
-  double heading = 0.35;
-
-  PanelDetection TrueDetection() const {
-    const Pose3 X_WC = MakePose(R_WB, p_WB) * X_BC;
-    PanelDetection d;
-    d.X_CP = X_WC.inverse() * MakePose(PanelRotation(heading), p_WP);
-    Vec6 var;
-    var << 1e-4, 1e-4, 2e-4, 3e-4, 3e-4, 3e-4;
-    d.cov_CP = var.asDiagonal();
-    return d;
-  }
-  // A filter with the panel initialised, after a few updates (so P has full cross terms).
-  EkfSlam Started() const {
-    EkfSlam ekf(nav, sensors, X_BC);
-    ekf.Initialize(0.0, p_WB, v_WB);
-    EXPECT_EQ(ekf.UpdatePanel(TrueDetection(), R_WB), UpdateResult::kInitialized);
-    ekf.Predict(0.1);
-    ekf.UpdateDvl(R_WB.transpose() * v_WB, R_WB);
-    ekf.Predict(0.2);
-    return ekf;
-  }
-};
 
 TEST(ChiSquare, MatchesClosedFormsAndTables) {
   for (double x : {0.1, 1.0, 3.0, 10.0}) {
@@ -403,164 +362,6 @@ TEST(EkfSlam, PersistentDisagreementIsReacquiredAfterTheConfiguredRejections) {
   PanelDetection wrong = f.TrueDetection();
   wrong.X_CP.translation() += Vec3(0.3, 0.0, 0.0);
   for (int i = 0; i < 20; ++i) EXPECT_EQ(other.UpdatePanel(wrong, f.R_WB), UpdateResult::kRejected);
-}
-
-TEST(Valves, ComposeMatchesPanelGeometryAndFiniteDifferenceCovariance) {
-  PanelParams panel;
-  LandmarkEstimate L;
-  L.p_WP_W = Vec3(1.4, 0.2, 5.5);
-  L.heading_rad = 0.3;
-  Eigen::Matrix4d A;
-  A << 2, 0.1, 0, 0.2, 0.1, 1, 0.3, 0, 0, 0.3, 1.5, 0.1, 0.2, 0, 0.1, 0.8;
-  L.cov = 1e-4 * A * A.transpose();
-  const int k = 3;
-  const double angle = 0.7, angle_var = 4e-4;
-  const ValveEstimate v = ComposeValveEstimate(L, panel, k, angle, angle_var);
-  panel.position_W_m = L.p_WP_W;
-  panel.heading_deg = RadToDeg(L.heading_rad);
-  const Pose3 expected = panel.X_WP() * panel.X_PV(k, angle);
-  EXPECT_TRUE(v.X_WV.isApprox(expected, 1e-12));
-  // (p, heading, angle) -> (p_WV, log(R_WV R_WV0^T)).
-  const auto f = [&](const VecX& u) -> VecX {
-    LandmarkEstimate l = L;
-    l.p_WP_W = u.head<3>();
-    l.heading_rad = u(3);
-    const Pose3 X = l.X_WP() * panel.X_PV(k, u(4));
-    const Eigen::AngleAxisd aa(X.linear() * v.X_WV.linear().transpose());
-    VecX out(6);
-    out << X.translation(), aa.angle() * aa.axis();
-    return out;
-  };
-  VecX u(5);
-  u << L.p_WP_W, L.heading_rad, angle;
-  const MatX J = NumericJacobian(f, u);
-  MatX C = MatX::Zero(5, 5);
-  C.topLeftCorner(4, 4) = L.cov;
-  C(4, 4) = angle_var;
-  EXPECT_LE((MatX(v.cov) - J * C * J.transpose()).norm(), 1e-9);
-  EXPECT_THROW(ComposeValveEstimate(L, panel, 4, 0.0, 0.0), std::out_of_range);
-}
-
-TEST(Valves, AngleTrackerUnwrapsModuloPiAndFiltersTheMeasurements) {
-  PanelParams panel;
-  panel.valves[1].initial_angle_deg = 170.0;
-  NavigationParams nav;
-  nav.valve_angle_drift_deg_per_sqrt_s = 0.0;
-  ValveAngleTracker t(panel, nav);
-  EXPECT_NEAR(t.angle_rad(1), DegToRad(170.0), 1e-12);
-  EXPECT_FALSE(t.measured(1));
-  const double v0 = std::pow(DegToRad(nav.initial_valve_angle_std_deg), 2);
-  const double r = std::pow(DegToRad(nav.valve_angle_std_deg), 2);
-  EXPECT_NEAR(t.variance_rad2(1), v0, 1e-15);
-  PanelDetection d;
-  d.valve_angle_rad = {std::nullopt, DegToRad(5.0), std::nullopt};
-  t.Update(0.1, d);  // 5 deg is 185 deg modulo 180: nearest to 170; the Kalman blend of both
-  const double gain = v0 / (v0 + r);
-  EXPECT_NEAR(t.angle_rad(1), DegToRad(170.0 + gain * 15.0), 1e-12);
-  EXPECT_NEAR(t.variance_rad2(1), (1.0 - gain) * v0, 1e-15);
-  EXPECT_TRUE(t.measured(1));
-  EXPECT_FALSE(t.measured(0));
-  const double before = t.angle_rad(1);
-  d.valve_angle_rad = {std::nullopt, std::nullopt};
-  t.Update(0.2, d);  // nothing measured: the estimate stays
-  EXPECT_EQ(t.angle_rad(1), before);
-  // Many measurements around 184 deg: the estimate converges there, its variance as r / n.
-  for (int i = 0; i < 50; ++i) {
-    d.valve_angle_rad = {std::nullopt, DegToRad(4.0 + (i % 2 ? 1.0 : -1.0))};
-    t.Update(0.3 + 0.1 * i, d);
-  }
-  EXPECT_NEAR(RadToDeg(t.angle_rad(1)), 184.0, 0.2);
-  EXPECT_LT(t.variance_rad2(1), r / 40.0);
-}
-
-TEST(Valves, AngleTrackerDropsAnOutlierButFollowsAValveThatReallyMoved) {
-  PanelParams panel;
-  NavigationParams nav;
-  ValveAngleTracker t(panel, nav);
-  PanelDetection d;
-  double t_s = 0.0;
-  auto measure = [&](double deg) {
-    d.valve_angle_rad = {DegToRad(deg)};
-    t.Update(t_s += 0.1, d);
-  };
-  for (int i = 0; i < 20; ++i) measure(i % 2 ? 0.5 : -0.5);
-  EXPECT_NEAR(RadToDeg(t.angle_rad(0)), 0.0, 0.3);
-  measure(-13.6);  // a jaw taken for the bar
-  EXPECT_NEAR(RadToDeg(t.angle_rad(0)), 0.0, 0.3);
-  EXPECT_EQ(t.rejected(0), 1);
-  measure(0.2);
-  // Outliers that disagree with one another never re-initialise it.
-  for (int i = 0; i < 3 * nav.valve_angle_reset_after; ++i) measure(i % 2 ? 20.0 : -25.0);
-  EXPECT_NEAR(RadToDeg(t.angle_rad(0)), 0.0, 0.3);
-  // The valve was turned to 40 deg: after valve_angle_reset_after agreeing outliers, followed.
-  for (int i = 0; i < nav.valve_angle_reset_after - 1; ++i) measure(40.0);
-  EXPECT_NEAR(RadToDeg(t.angle_rad(0)), 0.0, 0.3);
-  measure(40.0);
-  EXPECT_NEAR(RadToDeg(t.angle_rad(0)), 40.0, 1e-9);
-  EXPECT_NEAR(t.variance_rad2(0), std::pow(DegToRad(nav.valve_angle_std_deg), 2), 1e-15);
-}
-
-TEST(DetectionTracker, ReportsFirstDetectionLossAndRecovery) {
-  DetectionTracker t(3);
-  EXPECT_EQ(t.OnCameraTick(false), DetectionTransition::kNone);  // never seen: not "lost"
-  EXPECT_EQ(t.OnCameraTick(true), DetectionTransition::kFirstDetection);
-  EXPECT_TRUE(t.in_view());
-  EXPECT_EQ(t.OnCameraTick(false), DetectionTransition::kNone);
-  EXPECT_EQ(t.OnCameraTick(false), DetectionTransition::kNone);
-  EXPECT_EQ(t.OnCameraTick(true), DetectionTransition::kNone);  // a short gap is not a loss
-  for (int i = 0; i < 2; ++i) EXPECT_EQ(t.OnCameraTick(false), DetectionTransition::kNone);
-  EXPECT_EQ(t.OnCameraTick(false), DetectionTransition::kLost);
-  EXPECT_FALSE(t.in_view());
-  EXPECT_EQ(t.OnCameraTick(false), DetectionTransition::kNone);
-  EXPECT_EQ(t.OnCameraTick(true), DetectionTransition::kRegained);
-  EXPECT_STREQ(DetectionTransitionName(DetectionTransition::kLost), "detection_lost");
-}
-
-TEST(Navigator, ValveEstimateExistsOnlyAfterTheFirstDetectionAndSurvivesOcclusion) {
-  Scenario s;
-  s.navigation.landmark_init_detections = 1;  // the consensus has its own tests
-  Fixture f;
-  Navigator nav(s);
-  nav.Start(0.0, f.p_WB, f.v_WB);
-  SensorReadings r;
-  r.imu = ImuSample{0.0, f.R_WB, Vec3::Zero()};
-  nav.OnSensors(r);
-  EXPECT_FALSE(nav.valve(1).has_value());
-  EXPECT_EQ(nav.OnCamera(0.1, nullptr).update, UpdateResult::kSkipped);
-  PanelDetection d = Fixture{}.TrueDetection();
-  d.valve_angle_rad.assign(4, std::nullopt);
-  d.valve_angle_rad[1] = 0.25;
-  // The fixture's vehicle moves at v_WB: at t = 0.1 the detection must be from there.
-  Fixture moved = f;
-  moved.p_WB += 0.1 * f.v_WB;
-  d.X_CP = moved.TrueDetection().X_CP;
-  const CameraTickResult first = nav.OnCamera(0.1, &d);
-  EXPECT_EQ(first.update, UpdateResult::kInitialized);
-  EXPECT_EQ(first.transition, DetectionTransition::kFirstDetection);
-  const std::optional<ValveEstimate> v = nav.valve(1);
-  ASSERT_TRUE(v.has_value());
-  const double std_after_detection = nav.estimate().p_WB_std_m.x();
-  EXPECT_TRUE(v->angle_measured);
-  ValveAngleTracker angles(s.panel, s.navigation);  // the blend of prior and measurement
-  angles.Update(0.1, d);
-  EXPECT_NEAR(v->angle_rad, angles.angle_rad(1), 1e-12);
-  EXPECT_GT(v->angle_rad, 0.2);
-  PanelParams truth = s.panel;
-  truth.position_W_m = f.p_WP;
-  truth.heading_deg = RadToDeg(f.heading);
-  EXPECT_LE(
-      (v->X_WV.translation() - (truth.X_WP() * truth.X_PV(1, angles.angle_rad(1))).translation())
-          .norm(),
-      1e-6);
-  // Occluded for a while: the estimate stays, its uncertainty grows with the vehicle's.
-  for (int i = 2; i < 30; ++i) nav.OnCamera(0.1 * i, nullptr);
-  const std::optional<ValveEstimate> later = nav.valve(1);
-  ASSERT_TRUE(later.has_value());
-  EXPECT_FALSE(nav.estimate().panel_in_view);
-  EXPECT_TRUE(nav.estimate().has_panel);
-  EXPECT_FALSE(nav.valve(0)->angle_measured);
-  EXPECT_GT(nav.estimate().p_WB_std_m.x(), std_after_detection);
-  EXPECT_LE((later->X_WV.translation() - v->X_WV.translation()).norm(), 1e-12);
 }
 
 }  // namespace
