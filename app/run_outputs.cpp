@@ -81,6 +81,7 @@ OJson SummaryToJson(const RunSummary& s) {
   j["ik_fallbacks"] = Optional(s.ik_fallbacks);
   j["max_contact_impulse_Ns"] = Optional(s.max_contact_impulse_Ns);
   j["vehicle_excursion_m"] = Optional(s.vehicle_excursion_m);
+  j["min_face_clearance_m"] = Optional(s.min_face_clearance_m);
   j["physics_steps"] = s.physics_steps;
   j["camera_frames"] = s.camera_frames;
   j["detections"] = s.detections;

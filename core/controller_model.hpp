@@ -26,6 +26,8 @@ struct ControllerParams {
   double goal_margin_rad = 0.08;      // the vehicle brings the target this far inside
   double align_enter_deg = 2.0;       // the vehicle starts aligning the approach above this
   double align_exit_deg = 0.75;       // ... and stops below this
+  // Keep-out: the arm's joints and the hull keep this far in front of the panel face.
+  double keep_out_m = 0.05;
 
   template <class A>
   void Serialize(A* a) {
@@ -70,10 +72,17 @@ struct ControllerParams {
     a->Visit(
         "align_exit_deg", &align_exit_deg,
         {.doc = "approach error below which the alignment stops, deg", .min = 0.0, .max = 90.0});
+    a->Visit("keep_out_m", &keep_out_m,
+             {.doc = "keep-out: the arm's joints (less their link radius) and the hull stay this "
+                     "far in front of the panel face, the vehicle backing off before the arm "
+                     "swings closer; 0 turns the keep-out off, m",
+              .min = 0.0,
+              .max = 1.0});
     // Hysteresis: each level hands over only once well inside the other's region.
     a->Check(align_exit_deg <= align_enter_deg, "align_exit_deg",
              "align_exit_deg <= align_enter_deg", [&] {
-               return Got("align_exit_deg", align_exit_deg, ">", "align_enter_deg", align_enter_deg);
+               return Got("align_exit_deg", align_exit_deg, ">", "align_enter_deg",
+                          align_enter_deg);
              });
     a->Check(ik_enter_margin_rad <= goal_margin_rad, "ik_enter_margin_rad",
              "ik_enter_margin_rad <= goal_margin_rad", [&] {
@@ -209,7 +218,9 @@ struct PilotParams {
              {.doc = "position error accepted at the grasp, m", .min = 0.0, .exclusive_min = true});
     a->Visit("dwell_s", &dwell_s, {.doc = "time held within tolerance before done, s", .min = 0.0});
     a->Visit("timeout_s", &timeout_s,
-             {.doc = "the pilot gives up after this, s", .min = 0.0, .max = 3600.0,
+             {.doc = "the pilot gives up after this, s",
+              .min = 0.0,
+              .max = 3600.0,
               .exclusive_min = true});
     Range(a, "speed", speed_min_m_s, speed_max_m_s, "_m_s");
     Range(a, "insert_speed", insert_speed_min_m_s, insert_speed_max_m_s, "_m_s");
@@ -228,9 +239,8 @@ struct PilotParams {
   template <class A>
   static void Range(A* a, const std::string& stem, double lo, double hi, const std::string& unit) {
     const std::string lo_name = Cat(stem, "_min", unit), hi_name = Cat(stem, "_max", unit);
-    a->Check(lo <= hi, hi_name, Cat(hi_name, " >= ", lo_name), [&] {
-      return Got(hi_name.c_str(), hi, "<", lo_name.c_str(), lo);
-    });
+    a->Check(lo <= hi, hi_name, Cat(hi_name, " >= ", lo_name),
+             [&] { return Got(hi_name.c_str(), hi, "<", lo_name.c_str(), lo); });
   }
 };
 

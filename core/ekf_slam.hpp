@@ -82,12 +82,12 @@ Vec4 LandmarkFromMeasurement(const Vec3& p_WB_W, const Vec4& z, const Mat3& R_WB
 // ---- The filter --------------------------------------------------------------------------------
 
 enum class UpdateResult {
-  kAccepted,     // the measurement updated the state
-  kRejected,     // gated out as an outlier (or a non-PD innovation covariance); state unchanged
-  kInitialized,  // a panel detection added its landmark to the state
-  kSkipped,      // nothing to do (no measurement, or no IMU orientation yet)
-  kReacquired,   // applied after repeated rejections, with an inflated covariance (see params)
-  kPending,      // a detection kept, before the landmark exists, until enough of them agree
+  kAccepted,       // the measurement updated the state
+  kRejected,       // gated out as an outlier (or a non-PD innovation covariance); state unchanged
+  kInitialized,    // a panel detection added its landmark to the state
+  kSkipped,        // nothing to do (no measurement, or no IMU orientation yet)
+  kReacquired,     // applied after repeated rejections, with an inflated covariance (see params)
+  kPending,        // a detection kept, before the landmark exists, until enough of them agree
   kReinitialized,  // the landmark was re-initialised from detections the filter kept rejecting
 };
 const char* UpdateResultName(UpdateResult result);
@@ -201,6 +201,10 @@ struct ValveEstimate {
   Mat6 cov = Mat6::Zero();
   double angle_rad = 0.0;       // handle angle used (from x_P about z_P)
   bool angle_measured = false;  // false: the scenario's initial angle (no measurement yet)
+  // RMS over the three axes of the error of p_WV - p_WB, the valve relative to the vehicle
+  // (what a reach from the vehicle depends on; Navigator::valve fills it from the filter's
+  // cross-covariances), m. It grows while the panel is out of sight.
+  double relative_position_std_m = 0.0;
 };
 
 /// X_WV = X_WP * X_PV(k, angle) with first-order covariance from the landmark's and the

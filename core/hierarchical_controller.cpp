@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace valvesim {
 namespace {
@@ -10,6 +12,12 @@ namespace {
 double AngleBetween(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
+
+// Backing off starts when the clearance is this much short of keep_out_m (the approach itself
+// only comes up to it: a push, the vehicle's drift or the estimate took it closer) and lasts
+// until the clearance exceeds keep_out_m by kKeepOutHysteresis_m.
+constexpr double kKeepOutTolerance_m = 0.005;
+constexpr double kKeepOutHysteresis_m = 0.02;
 
 }  // namespace
 
@@ -21,6 +29,8 @@ const char* ControlLevelName(ControlLevel level) {
       return "vehicle_reach";
     case ControlLevel::kVehicleAlign:
       return "vehicle_align";
+    case ControlLevel::kBackOff:
+      return "back_off";
   }
   return "unknown";
 }
@@ -39,10 +49,13 @@ struct HierarchicalController::Plan {
   double approach_error_rad = 0.0;     // of q_ik
   ControlLevel level = ControlLevel::kArm;
   ArmJoints q_target = ArmJoints::Zero();
+  double face_clearance_m = std::numeric_limits<double>::infinity();  // of q_target and the hull
+  double back_off_m = 0.0;  // kBackOff: how far the clearance is short of what it must be
 };
 
-HierarchicalController::HierarchicalController(const ArmParams& arm, const ControllerParams& params)
-    : arm_(arm), params_(params), ik_(arm), X_BA_(X_BA(arm)) {
+HierarchicalController::HierarchicalController(const ArmParams& arm, const ControllerParams& params,
+                                               std::vector<BodySphere> hull_B)
+    : arm_(arm), params_(params), ik_(arm), X_BA_(X_BA(arm)), hull_B_(std::move(hull_B)) {
   if (params.align_exit_deg > params.align_enter_deg) {
     throw std::invalid_argument("controller.align_exit_deg must be <= align_enter_deg");
   }
@@ -55,6 +68,7 @@ HierarchicalController::HierarchicalController(const ArmParams& arm, const Contr
 void HierarchicalController::Reset(const Pose3& X_WB) {
   level_ = ControlLevel::kArm;
   X_WB_hold_ = X_WB;
+  has_last_target_ = false;
   ik_fallbacks_ = 0;
   level_switches_ = 0;
 }
@@ -127,6 +141,29 @@ void HierarchicalController::PlanVehicle(const DesiredEePose& target, const Plan
   out->nu_B = Saturate(nu);
 }
 
+void HierarchicalController::KeepOut(const DesiredEePose& target, const ArmJoints& q,
+                                     Plan* plan) const {
+  if (!target.X_BF || params_.keep_out_m <= 0.0) return;
+  const double hull = HullFaceClearance_m(hull_B_, *target.X_BF);
+  const double arm_goal = ArmFaceClearance_m(arm_, *target.X_BF, plan->q_target);
+  plan->face_clearance_m = std::min(hull, arm_goal);
+  const double needed = params_.keep_out_m + (level_ == ControlLevel::kBackOff
+                                                  ? kKeepOutHysteresis_m
+                                                  : -kKeepOutTolerance_m);
+  if (plan->face_clearance_m >= needed) return;
+  plan->level = ControlLevel::kBackOff;
+  plan->back_off_m = params_.keep_out_m + kKeepOutHysteresis_m - plan->face_clearance_m;
+  // The arm does not swing toward the face: its slew, elevation and elbow stay where they were
+  // commanded (or are) unless the new configuration is the clearer one. The roll joint moves
+  // no joint the keep-out checks, so the jaws keep turning toward the desired orientation.
+  const ArmJoints q_held = has_last_target_ ? q_last_target_ : q;
+  if (arm_goal < params_.keep_out_m && arm_goal < ArmFaceClearance_m(arm_, *target.X_BF, q_held)) {
+    const double roll = plan->q_target[3];
+    plan->q_target = q_held;
+    plan->q_target[3] = roll;
+  }
+}
+
 BodyVelocity HierarchicalController::HoldVelocity(const Pose3& X_WB) const {
   BodyVelocity nu;
   const Vec3 e_W = X_WB_hold_.translation() - X_WB.translation();
@@ -148,6 +185,7 @@ ControllerOutput HierarchicalController::Step(const DesiredEePose& target, const
                                               const Pose3& X_WB) {
   Plan plan;
   PlanArm(target, q, &plan);
+  KeepOut(target, q, &plan);
   ControllerOutput out;
   out.previous_level = level_;
   out.level = plan.level;
@@ -159,6 +197,9 @@ ControllerOutput HierarchicalController::Step(const DesiredEePose& target, const
   level_ = plan.level;
 
   out.q_target = plan.q_target;
+  q_last_target_ = plan.q_target;
+  has_last_target_ = true;
+  out.face_clearance_m = plan.face_clearance_m;
   out.ik_verdict = plan.exact.verdict;
   out.ik_limiting_joint = plan.exact.limiting_joint;
   out.position_error_m = (ik_.ToolPosition_A(plan.q_target) - plan.p_AE_A).norm();
@@ -166,8 +207,22 @@ ControllerOutput HierarchicalController::Step(const DesiredEePose& target, const
   out.station_keeping = plan.level == ControlLevel::kArm;
   if (out.station_keeping) {
     out.nu_B = HoldVelocity(X_WB);
+  } else if (plan.level == ControlLevel::kBackOff) {
+    // Straight away from the face (-z_F), at the reach gain per metre of clearance missing.
+    BodyVelocity nu = BodyVelocity::Zero();
+    nu.head<3>() = -params_.reach_gain_1_s * plan.back_off_m * target.X_BF->linear().col(2);
+    out.nu_B = Saturate(nu);
   } else {
     PlanVehicle(target, plan, &out);
+  }
+  if (target.X_BF && params_.keep_out_m > 0.0 && plan.level != ControlLevel::kBackOff) {
+    // Toward the face no faster than closes the clearance's margin over keep_out_m at the
+    // reach gain: the vehicle comes up to the keep-out without crossing it.
+    const Vec3 z_F_B = target.X_BF->linear().col(2);
+    const double toward_m_s = out.nu_B.head<3>().dot(z_F_B);
+    const double allowed_m_s =
+        params_.reach_gain_1_s * std::max(0.0, plan.face_clearance_m - params_.keep_out_m);
+    if (toward_m_s > allowed_m_s) out.nu_B.head<3>() -= (toward_m_s - allowed_m_s) * z_F_B;
   }
   return out;
 }

@@ -20,6 +20,17 @@
 //                 gives is off by more than align_enter_deg (at once, with align_now): the arm
 //                 tracks the position by IK while the vehicle moves and turns (see below) until
 //                 the approach is within align_exit_deg.
+//   kBackOff      (with the panel face known, DesiredEePose::X_BF) the arm's configuration for
+//                 the target would bring a joint (slew link, upper arm, forearm: their ends,
+//                 less the link radius) or the hull (its capsules' end spheres) within
+//                 keep_out_m of the face, by more than 5 mm (a push, drift, the estimate): the arm holds where it is (the roll joint still turns
+//                 the jaws) while the vehicle backs away along the face's normal, until that
+//                 configuration clears the face by keep_out_m plus a hysteresis (2 cm). So the
+//                 vehicle backs off before the arm swings, and the approach never pushes the
+//                 vehicle or a link into the face. At the other levels the vehicle moves toward
+//                 the face no faster than reach_gain_1_s times the clearance's margin over
+//                 keep_out_m, so it comes up to the keep-out without crossing it. The jaws (the wrist link, past the roll joint)
+//                 are meant to reach the cross-bar in front of the face and are not checked.
 // The arm takes over again only when the IK reaches with ik_enter_margin_rad to spare, and the
 // vehicle aims the target goal_margin_rad inside the limits, so levels do not chatter.
 //
@@ -37,17 +48,20 @@
 // about z_B in rad/s; scaled down as a whole (direction kept) to the limits. Allocation-free
 // per tick.
 #include <cstdint>
+#include <optional>
+#include <vector>
 
 #include "core/arm_ik.hpp"
 #include "core/arm_kinematics.hpp"
 #include "core/controller_model.hpp"
 #include "core/frames.hpp"
+#include "core/keep_out.hpp"
 
 namespace valvesim {
 
-enum class ControlLevel { kArm, kVehicleReach, kVehicleAlign };
+enum class ControlLevel { kArm, kVehicleReach, kVehicleAlign, kBackOff };
 
-/// "arm", "vehicle_reach", "vehicle_align".
+/// "arm", "vehicle_reach", "vehicle_align", "back_off".
 const char* ControlLevelName(ControlLevel level);
 
 using BodyVelocity = Eigen::Vector4d;  // (u, v, w [m/s], r [rad/s]) in B
@@ -58,6 +72,9 @@ struct DesiredEePose {
   // The requester has just turned the approach on purpose (a pilot's yaw/pitch): align even
   // below align_enter_deg - that deadband is for the drift of the approach with the position.
   bool align_now = false;
+  // The panel face as estimated: its frame F in B (origin on the face, z_F into the panel, so
+  // a point's clearance is -z of it in F; core/keep_out.hpp). Empty: no face, no keep-out.
+  std::optional<Pose3> X_BF = std::nullopt;
 };
 
 struct ControllerOutput {
@@ -72,13 +89,18 @@ struct ControllerOutput {
   int ik_limiting_joint = -1;                    // with kJointLimit (0 slew, 1 elevation, 2 elbow)
   double position_error_m = 0.0;                 // |target - E at q_target| (0 when the IK reaches)
   double approach_error_rad = 0.0;  // angle from E's approach at q_target to the desired one
+  // With a face: the least clearance to it of the arm's joints at q_target and of the hull, m
+  // (+inf without a face).
+  double face_clearance_m = 0.0;
 };
 
 class HierarchicalController {
  public:
   /// Throws std::invalid_argument for a non-planar arm (see ArmIk) or inconsistent params
-  /// (align_exit_deg > align_enter_deg, ik_enter_margin_rad > goal_margin_rad).
-  HierarchicalController(const ArmParams& arm, const ControllerParams& params);
+  /// (align_exit_deg > align_enter_deg, ik_enter_margin_rad > goal_margin_rad). hull_B: the
+  /// vehicle's spheres the keep-out checks (HullEndSpheres_B), none by default.
+  HierarchicalController(const ArmParams& arm, const ControllerParams& params,
+                         std::vector<BodySphere> hull_B = {});
 
   /// Starts at the arm level, holding the vehicle at X_WB (estimate, W). Called by the
   /// constructor with the identity; call it once the vehicle pose is known.
@@ -102,6 +124,8 @@ class HierarchicalController {
                                   double margin_rad) const;
   void PlanArm(const DesiredEePose& target, const ArmJoints& q, Plan* plan) const;
   void PlanVehicle(const DesiredEePose& target, const Plan& plan, ControllerOutput* out) const;
+  // The keep-out (kBackOff in the header comment): may turn the plan into a back-off.
+  void KeepOut(const DesiredEePose& target, const ArmJoints& q, Plan* plan) const;
   BodyVelocity HoldVelocity(const Pose3& X_WB) const;
   BodyVelocity Saturate(const BodyVelocity& nu) const;
 
@@ -109,6 +133,9 @@ class HierarchicalController {
   ControllerParams params_;
   ArmIk ik_;
   Pose3 X_BA_ = Pose3::Identity();
+  std::vector<BodySphere> hull_B_;
+  ArmJoints q_last_target_ = ArmJoints::Zero();  // the last tick's joint targets
+  bool has_last_target_ = false;
   ControlLevel level_ = ControlLevel::kArm;
   Pose3 X_WB_hold_ = Pose3::Identity();
   std::int64_t ik_fallbacks_ = 0;

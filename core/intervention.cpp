@@ -71,7 +71,7 @@ Intervention::Intervention(const Scenario& scenario, Mode mode)
       mode_(mode),
       task_(scenario.task),
       arm_(scenario.arm),
-      controller_(scenario.arm, scenario.controller),
+      controller_(scenario.arm, scenario.controller, HullEndSpheres_B(scenario.vehicle)),
       station_keeping_(scenario.vehicle_control.station_keeping),
       retries_left_(scenario.task.grasp_retries) {
   cmd_.q_target = ArmJoints(arm_.slew.initial_rad, arm_.elevation.initial_rad,
@@ -114,6 +114,7 @@ const InterventionCommand& Intervention::Tick(const InterventionInputs& in, doub
   cmd_.has_controller = false;
   cmd_.has_desired = false;
   cmd_.gripper = GripperCommand::kNone;
+  cmd_.reach_paused_changed = false;
   if (in.X_WV) {
     cmd_.X_VE = in.X_WV->inverse() * in.X_WB * X_BE(arm_, in.q);
     X_WV_last_ = in.X_WV;
@@ -158,7 +159,11 @@ void Intervention::Hold(const InterventionInputs& in) {
   cmd_.nu_B = station_keeping_.Update(in.X_WB, X_WB_hold_.translation(), yaw_hold);
 }
 
-void Intervention::StepController(const InterventionInputs& in, const DesiredEePose& target) {
+void Intervention::StepController(const InterventionInputs& in, DesiredEePose target) {
+  // The panel face from the valve estimate: stem_length_m behind the cross-bar along z_V.
+  if (X_WV_last_) {
+    target.X_BF = FaceFromValve(in.X_WB.inverse() * *X_WV_last_, scenario_.panel.stem_length_m);
+  }
   cmd_.controller = controller_.Step(target, in.q, in.X_WB);
   cmd_.has_controller = true;
   cmd_.q_target = cmd_.controller.q_target;
@@ -187,7 +192,32 @@ void Intervention::WaitForValve(const InterventionInputs& in) {
   Reach(in, *in.X_WV, 0.0);
 }
 
+bool Intervention::ReachMayGoOn(const InterventionInputs& in) {
+  const double limit_m = task_.reach_max_valve_std_m;
+  const bool was_paused = reach_paused_;
+  if (!reach_paused_ && limit_m > 0.0 && in.valve_relative_std_m > limit_m) {
+    reach_paused_ = true;
+    paused_since_s_ = in.t_s;
+    hold_latched_ = false;  // hold where the vehicle is now
+  } else if (reach_paused_ && in.valve_relative_std_m <= 0.5 * limit_m) {
+    reach_paused_ = false;
+  }
+  cmd_.reach_paused = reach_paused_;
+  cmd_.reach_paused_changed = reach_paused_ != was_paused;
+  if (!reach_paused_) return true;
+  Hold(in);  // the arm keeps its last targets
+  if (in.t_s - paused_since_s_ > task_.wait_for_valve_timeout_s) {
+    Fail("lost_valve",
+         "the valve estimate stayed uncertain (its std relative to the vehicle above "
+         "task.reach_max_valve_std_m / 2) for task.wait_for_valve_timeout_s: the panel was not "
+         "seen again",
+         in.t_s);
+  }
+  return false;
+}
+
 void Intervention::Reach(const InterventionInputs& in, const Pose3& X_WV, double dt_s) {
+  if (!ReachMayGoOn(in)) return;
   if (mode_ == Mode::kReproduce) {
     ReachByDmp(in, X_WV, dt_s);
   } else {

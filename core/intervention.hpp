@@ -10,7 +10,11 @@
 //   reach           reproduce the learned DMP (desired X_VE in the valve frame, closed loop on
 //                   the estimated X_VE), or, when recording, let the pilot teleoperate
 //                   until E has played the DMP out and stayed within the trigger distance and
-//                   angle of the grasp pose (estimated) for task.grasp_settle_s
+//                   angle of the grasp pose (estimated) for task.grasp_settle_s. While the
+//                   valve relative to the vehicle is known worse than task.reach_max_valve_std_m
+//                   (the panel long out of sight) the reach pauses: the vehicle holds station,
+//                   the arm holds, the DMP's phase stops, until detections bring it back under
+//                   half that; lost_valve if that takes task.wait_for_valve_timeout_s
 //   grasp           close the gripper on the cross-bar, the arm holding E on it (no approach
 //                   re-alignment while the jaws close); the world decides whether it holds,
 //                   and the estimate must find the grasp centred (within half the gripper's
@@ -59,9 +63,10 @@ enum class GripperState { kOpen, kMoving, kGrasped, kClosedEmpty };
 
 struct InterventionInputs {
   double t_s = 0.0;
-  Pose3 X_WB = Pose3::Identity();   // vehicle pose estimate
-  std::optional<Pose3> X_WV;        // target valve estimate (empty before the landmark)
-  ArmJoints q = ArmJoints::Zero();  // joint encoders, rad
+  Pose3 X_WB = Pose3::Identity();     // vehicle pose estimate
+  std::optional<Pose3> X_WV;          // target valve estimate (empty before the landmark)
+  double valve_relative_std_m = 0.0;  // of the valve relative to the vehicle (ValveEstimate)
+  ArmJoints q = ArmJoints::Zero();    // joint encoders, rad
   GripperState gripper = GripperState::kOpen;
   std::string grasp_failure;  // why the last close did not hold (kClosedEmpty)
   // What the pilot sees on the video, when the panel is in the picture: the gripper against
@@ -83,10 +88,12 @@ struct InterventionCommand {
   bool has_controller = false;  // controller was stepped this tick (reach only)
   bool has_desired = false;     // x_VE_desired is meaningful (reach only)
   Pose3 X_VE_desired = Pose3::Identity();
-  Pose3 X_VE = Pose3::Identity();  // estimated, when the valve estimate exists
-  double dmp_phase_s = 1.0;        // DMP phase variable s (reproduction), 1 before
-  double dmp_tau_s = 0.0;          // DMP phase time
-  double valve_turned_rad = 0.0;   // turn: the valve's turn since the grasp, measured through it
+  Pose3 X_VE = Pose3::Identity();     // estimated, when the valve estimate exists
+  double dmp_phase_s = 1.0;           // DMP phase variable s (reproduction), 1 before
+  double dmp_tau_s = 0.0;             // DMP phase time
+  double valve_turned_rad = 0.0;      // turn: the valve's turn since the grasp, measured through it
+  bool reach_paused = false;          // reach: paused on an uncertain valve estimate
+  bool reach_paused_changed = false;  // ... this tick paused or resumed
 };
 
 class Intervention {
@@ -121,6 +128,9 @@ class Intervention {
   void Fail(std::string outcome, std::string reason, double t_s);
   void WaitForValve(const InterventionInputs& in);
   void Reach(const InterventionInputs& in, const Pose3& X_WV, double dt_s);
+  // Pauses or resumes the reach on the valve estimate's uncertainty; false while paused (the
+  // command then holds).
+  bool ReachMayGoOn(const InterventionInputs& in);
   void ReachByDmp(const InterventionInputs& in, const Pose3& X_WV, double dt_s);
   void ReachByPilot(const InterventionInputs& in, const Pose3& X_WV);
   void Grasp(const InterventionInputs& in);
@@ -133,7 +143,7 @@ class Intervention {
   void RetryOrFail(const InterventionInputs& in, std::string outcome, std::string reason);
   void Hold(const InterventionInputs& in);
   void StartGrasp(const InterventionInputs& in);
-  void StepController(const InterventionInputs& in, const DesiredEePose& target);
+  void StepController(const InterventionInputs& in, DesiredEePose target);
 
   const Scenario& scenario_;
   Mode mode_;
@@ -161,6 +171,8 @@ class Intervention {
   int grasp_samples_ = 0;
   double settled_since_s_ = -1.0;  // reach: since when E has been within the trigger
   double played_out_s_ = -1.0;     // reach: when the DMP finished playing out
+  bool reach_paused_ = false;      // reach: paused on an uncertain valve estimate ...
+  double paused_since_s_ = 0.0;    // ... since then
   bool hold_latched_ = false;      // X_WB_hold_ holds a real pose
   std::optional<double> grasp_time_s_;
   std::string failure_outcome_;

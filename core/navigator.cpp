@@ -208,6 +208,18 @@ std::optional<ValveEstimate> Navigator::valve(int k) const {
   ValveEstimate v = ComposeValveEstimate(*panel, panel_, k, valve_angles_.angle_rad(k),
                                          valve_angles_.variance_rad2(k));
   v.angle_measured = valve_angles_.measured(k);
+  // p_WV - p_WB = p_WP + R(heading) p_PV - p_WB: its Jacobian in (p_WB, p_WP, heading).
+  const int o = ekf_.landmark_offset(0);
+  const Vec3 p_PV_W = v.X_WV.translation() - panel->p_WP_W;
+  Eigen::Matrix<double, 3, 7> J;
+  J << -Mat3::Identity(), Mat3::Identity(), Vec3::UnitZ().cross(p_PV_W);
+  Eigen::Matrix<double, 7, 7> C;
+  const auto& P = ekf_.covariance();
+  C.topLeftCorner<3, 3>() = P.block<3, 3>(0, 0);
+  C.block<3, 4>(0, 3) = P.block<3, 4>(0, o);
+  C.block<4, 3>(3, 0) = P.block<4, 3>(o, 0);
+  C.bottomRightCorner<4, 4>() = P.block<4, 4>(o, o);
+  v.relative_position_std_m = std::sqrt(std::max(0.0, (J * C * J.transpose()).trace()));
   return v;
 }
 

@@ -94,6 +94,7 @@ struct TaskParams {
   double grasp_settle_s = 0.5;                // ... for this long, once the reach has played out
   int grasp_retries = 1;                      // re-approaches after a failed or off-centre grasp
   double reach_timeout_s = 30.0;              // after the DMP played out, give up reaching then
+  double reach_max_valve_std_m = 0.05;        // the reach pauses while the valve is known worse
   double turn_rate_rad_s = 0.3;               // wrist roll rate while turning
   double turn_tolerance_deg = 5.0;            // turned this close to turn_deg counts as turned
   double collision_impulse_Ns = 20.0;         // a contact impulse above this aborts: collision
@@ -113,13 +114,19 @@ struct TaskParams {
               .exclusive_min = true});
     a->Visit("grasp_trigger_distance_m", &grasp_trigger_distance_m,
              {.doc = "close the gripper when the estimated E-to-valve distance is below this, m",
-              .min = 0.0, .exclusive_min = true});
+              .min = 0.0,
+              .exclusive_min = true});
     a->Visit("grasp_trigger_angle_deg", &grasp_trigger_angle_deg,
              {.doc = "... and the estimated angle between the jaws and the ideal grasp below "
                      "this, deg",
               .min = 0.0,
               .max = 90.0,
               .exclusive_min = true});
+    a->Visit("reach_max_valve_std_m", &reach_max_valve_std_m,
+             {.doc = "the reach pauses (vehicle and arm hold, the DMP's phase stops) while the "
+                     "valve's position relative to the vehicle is known worse than this (RMS std), "
+                     "and resumes below half of it; 0: never pauses, m",
+              .min = 0.0});
     a->Visit("grasp_retries", &grasp_retries,
              {.doc = "after a failed grasp, or one the estimate finds off-centre, open, back off "
                      "and re-approach this many times",

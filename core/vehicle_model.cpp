@@ -22,4 +22,9 @@ std::vector<ThrusterParams> Girona500Thrusters() {
   return t;
 }
 
+std::array<Vec3, 3> HullCapsuleCentres_B(const VehicleParams& v) {
+  return {Vec3(0.0, -v.hull_lateral_m, -v.hull_vertical_m),
+          Vec3(0.0, v.hull_lateral_m, -v.hull_vertical_m), Vec3(0.0, 0.0, v.hull_vertical_m)};
+}
+
 }  // namespace valvesim

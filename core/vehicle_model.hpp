@@ -11,6 +11,7 @@
 //     added masses (the loader requires it); the inertial mass in surge, sway and heave is
 //     mass_kg + added_mass_kg + the arm links' masses;
 //   - damping acts on the velocity of the B origin relative to the water current.
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -140,5 +141,9 @@ struct VehicleParams {
     }
   }
 };
+
+/// Centres in B of the three hull capsules (VehicleParams' collision geometry), each along x_B,
+/// hull_length_m tip to tip: the two upper ones, then the lower one.
+std::array<Vec3, 3> HullCapsuleCentres_B(const VehicleParams& v);
 
 }  // namespace valvesim

@@ -25,6 +25,9 @@ struct RunSummary {
   std::optional<std::int64_t> ik_fallbacks;
   std::optional<double> max_contact_impulse_Ns;
   std::optional<double> vehicle_excursion_m;
+  // Least true clearance of the arm's joints and the hull to the panel face over the run
+  // (core/keep_out.hpp), m.
+  std::optional<double> min_face_clearance_m;
   std::uint64_t seed = 0;
 };
 

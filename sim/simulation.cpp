@@ -65,6 +65,8 @@ Simulation::Simulation(const Scenario& scenario, EpisodeSpec episode, Simulation
   control_dt_s_ = 1.0 / scenario.sim.control_rate_hz;
   const VehicleState truth = world_.vehicle();
   p_WB_start_ = truth.X_WB.translation();
+  hull_B_ = HullEndSpheres_B(scenario.vehicle);
+  summary_.min_face_clearance_m = FaceClearance_m();
 
   // Navigation starts from a noisy fix and the sensors' first samples (step 0).
   const InitialFix fix = sensors_.MakeInitialFix(0, truth);
@@ -170,7 +172,10 @@ void Simulation::ControlTick() {
   InterventionInputs in;
   in.t_s = time_s();
   in.X_WB = X_WB_estimate();
-  if (const auto valve = navigator_.valve(scenario_.task.valve_index)) in.X_WV = valve->X_WV;
+  if (const auto valve = navigator_.valve(scenario_.task.valve_index)) {
+    in.X_WV = valve->X_WV;
+    in.valve_relative_std_m = valve->relative_position_std_m;
+  }
   in.q = world_.joint_angles();
   const GripperStatus& gripper = world_.gripper();
   in.gripper = ToGripperState(gripper.phase);
@@ -191,6 +196,11 @@ void Simulation::ControlTick() {
 
   if (cmd.phase_changed)
     Emit({in.t_s, "task_phase", {{"phase", std::string(TaskPhaseName(cmd.phase))}}});
+  if (cmd.reach_paused_changed) {
+    Emit({in.t_s,
+          cmd.reach_paused ? "reach_paused" : "reach_resumed",
+          {{"valve_std_m", in.valve_relative_std_m}}});
+  }
   if (cmd.has_controller && cmd.controller.switched) {
     Event e{in.t_s,
             cmd.controller.ik_fallback ? "ik_fallback" : "control_level",
@@ -286,10 +296,23 @@ void Simulation::UpdateRunningMetrics() {
   if (std::isfinite(excursion)) {
     summary_.vehicle_excursion_m = std::max(*summary_.vehicle_excursion_m, excursion);
   }
+  const double clearance_m = FaceClearance_m();
+  if (std::isfinite(clearance_m)) {
+    summary_.min_face_clearance_m = std::min(*summary_.min_face_clearance_m, clearance_m);
+  }
   if (schedule_.Due(Stage::kMetrics, step_ - 1)) {
     nav_error_sq_sum_ += (navigator_.ekf().p_WB_W() - p_WB).squaredNorm();
     ++nav_error_count_;
   }
+}
+
+double Simulation::FaceClearance_m() const {
+  // The true face of the panel the task is on (all valves share it).
+  const Pose3 X_WB = world_.vehicle().X_WB;
+  const Pose3 X_BF = X_WB.inverse() * FaceFromValve(world_.X_WV(scenario_.task.valve_index),
+                                                    scenario_.panel.stem_length_m);
+  return std::min(ArmFaceClearance_m(scenario_.arm, X_BF, world_.joint_angles()),
+                  HullFaceClearance_m(hull_B_, X_BF));
 }
 
 const RunSummary& Simulation::Run() {

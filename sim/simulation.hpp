@@ -24,6 +24,7 @@
 #include "core/dmp.hpp"
 #include "core/ekf_slam.hpp"
 #include "core/intervention.hpp"
+#include "core/keep_out.hpp"
 #include "core/scenario.hpp"
 #include "core/scene.hpp"
 #include "core/velocity_controller.hpp"
@@ -93,6 +94,8 @@ class Simulation {
   void TaskTick();
   void LogRow();
   void Emit(Event event);
+  // Least true clearance of the arm's joints and the hull to the panel face now, m.
+  double FaceClearance_m() const;
   void UpdateRunningMetrics();
   void Finish(bool success, std::string outcome, std::string reason);
   void FillFinalMetrics();
@@ -124,6 +127,7 @@ class Simulation {
   std::int64_t end_step_ = 0;
   bool finished_ = false;
   Vec3 p_WB_start_ = Vec3::Zero();
+  std::vector<BodySphere> hull_B_;                  // the hull's spheres, for min_face_clearance_m
   std::optional<double> valve_angle_at_grasp_rad_;  // the target valve's, at the latest grasp
   bool was_grasped_ = false;
   double nav_error_sq_sum_ = 0.0;

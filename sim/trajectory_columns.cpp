@@ -23,7 +23,8 @@ void VisitColumns(const Simulation& sim, Sink&& add) {
 
   add("t_s", sim.time_s());
   add("task_phase", cmd ? static_cast<double>(cmd->phase) : kNaN);
-  add("control_level", cmd && cmd->has_controller ? static_cast<double>(cmd->controller.level) : kNaN);
+  add("control_level",
+      cmd && cmd->has_controller ? static_cast<double>(cmd->controller.level) : kNaN);
   add("dmp_phase_s", cmd ? cmd->dmp_phase_s : kNaN);
   add("detected", sim.detected() ? 1.0 : 0.0);
 
@@ -49,11 +50,14 @@ void VisitColumns(const Simulation& sim, Sink&& add) {
   add("std_x_WB_m", nav.p_WB_std_m.x());
   add("std_y_WB_m", nav.p_WB_std_m.y());
   add("std_z_WB_m", nav.p_WB_std_m.z());
-  add("nees_p_WB", sim.navigator().ekf().initialized() ? sim.navigator().ekf().NeesPosition(p_WB) : kNaN);
+  add("nees_p_WB",
+      sim.navigator().ekf().initialized() ? sim.navigator().ekf().NeesPosition(p_WB) : kNaN);
   add("x_WP_est_m", nav.has_panel ? nav.p_WP_W.x() : kNaN);
   add("y_WP_est_m", nav.has_panel ? nav.p_WP_W.y() : kNaN);
   add("z_WP_est_m", nav.has_panel ? nav.p_WP_W.z() : kNaN);
   add("heading_WP_est_rad", nav.has_panel ? nav.panel_heading_rad : kNaN);
+  const std::optional<ValveEstimate> valve_est = sim.navigator().valve(k);
+  add("std_p_BV_m", valve_est ? valve_est->relative_position_std_m : kNaN);
 
   const auto add_pose = [&](const char* prefix, const char* suffix, bool valid, const Pose3& X) {
     const Vec3 p = X.translation();
@@ -67,7 +71,6 @@ void VisitColumns(const Simulation& sim, Sink&& add) {
   };
   add_pose("", "", true, world.X_WV(k).inverse() * world.X_WE());
   add_pose("", "_des", cmd && cmd->has_desired, cmd ? cmd->X_VE_desired : Pose3::Identity());
-  const std::optional<ValveEstimate> valve_est = sim.navigator().valve(k);
   add_pose("", "_est", valve_est.has_value(), cmd ? cmd->X_VE : Pose3::Identity());
 
   const ArmJoints q = world.joint_angles();

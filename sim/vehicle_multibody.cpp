@@ -29,8 +29,8 @@ void PrincipalAxes(const Mat3& I, Mat3* R_BBt, Vec3* moments) {
   for (int j = 0; j < 3; ++j) {
     int best = -1;
     for (int k = 0; k < 3; ++k) {
-      if (!used[k] && (best < 0 || std::abs(es.eigenvectors()(j, k)) >
-                                       std::abs(es.eigenvectors()(j, best)))) {
+      if (!used[k] &&
+          (best < 0 || std::abs(es.eigenvectors()(j, k)) > std::abs(es.eigenvectors()(j, best)))) {
         best = k;
       }
     }
@@ -45,8 +45,9 @@ void PrincipalAxes(const Mat3& I, Mat3* R_BBt, Vec3* moments) {
 // Transform of a capsule along x centred between a and b, in a frame where a and b are given.
 btTransform SegmentTransform(const Vec3& a, const Vec3& b) {
   const Vec3 d = b - a;
-  const Eigen::Quaterniond q =
-      d.norm() > 1e-9 ? Eigen::Quaterniond::FromTwoVectors(Vec3::UnitX(), d) : Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond q = d.norm() > 1e-9
+                                   ? Eigen::Quaterniond::FromTwoVectors(Vec3::UnitX(), d)
+                                   : Eigen::Quaterniond::Identity();
   return ToBt(MakePose(q.toRotationMatrix(), 0.5 * (a + b)));
 }
 
@@ -54,7 +55,8 @@ btTransform Translation(const Vec3& p) { return ToBt(MakePose(Mat3::Identity(), 
 
 }  // namespace
 
-VehicleMultibody::VehicleMultibody(const Scenario& s, BulletWorld* bw) : bw_(bw), gripper_(s.arm.gripper) {
+VehicleMultibody::VehicleMultibody(const Scenario& s, BulletWorld* bw)
+    : bw_(bw), gripper_(s.arm.gripper) {
   BuildBase(s);
   BuildLinks(s.arm);
   mb_->finalizeMultiDof();
@@ -125,7 +127,8 @@ btCollisionShape* VehicleMultibody::Keep(std::unique_ptr<btCollisionShape> shape
   return shapes_.back().get();
 }
 
-void VehicleMultibody::AddCollider(int part, int link, btCollisionShape* shape, const ContactParams& c) {
+void VehicleMultibody::AddCollider(int part, int link, btCollisionShape* shape,
+                                   const ContactParams& c) {
   auto col = std::make_unique<PartCollider>(mb_.get(), link, part);
   col->setCollisionShape(shape);
   col->setFriction(c.friction);
@@ -146,10 +149,7 @@ void VehicleMultibody::BuildColliders(const Scenario& s) {
   auto* hull = static_cast<btCompoundShape*>(Keep(std::make_unique<btCompoundShape>()));
   const double cyl = std::max(0.0, v.hull_length_m - 2.0 * v.hull_radius_m);
   auto* capsule = Keep(std::make_unique<btCapsuleShapeX>(v.hull_radius_m, cyl));
-  const Vec3 hull_centres[3] = {Vec3(0, -v.hull_lateral_m, -v.hull_vertical_m),
-                                Vec3(0, v.hull_lateral_m, -v.hull_vertical_m),
-                                Vec3(0, 0, v.hull_vertical_m)};
-  for (const Vec3& c : hull_centres) {
+  for (const Vec3& c : HullCapsuleCentres_B(v)) {
     hull->addChildShape(ToBt(Pose3(X_BtB_ * MakePose(Mat3::Identity(), c))), capsule);  // B axes
   }
   AddCollider(kVehiclePart, -1, hull, s.contacts);
@@ -173,15 +173,15 @@ void VehicleMultibody::BuildWristCollider(const Scenario& s) {
   // Palm + two jaws (children 0, 1, 2); SetJawGap places the jaws.
   const GripperParams& g = s.arm.gripper;
   wrist_shape_ = static_cast<btCompoundShape*>(Keep(std::make_unique<btCompoundShape>()));
-  auto* palm = Keep(std::make_unique<btBoxShape>(btVector3(
-      g.jaw_width_m / 2, g.open_width_m / 2 + g.jaw_thickness_m, kPalmThickness_m / 2)));
+  auto* palm = Keep(std::make_unique<btBoxShape>(
+      btVector3(g.jaw_width_m / 2, g.open_width_m / 2 + g.jaw_thickness_m, kPalmThickness_m / 2)));
   auto* jaw = Keep(std::make_unique<btBoxShape>(
       btVector3(g.jaw_width_m / 2, g.jaw_thickness_m / 2, g.jaw_length_m / 2)));
   palm->setMargin(kShapeMargin_m);
   jaw->setMargin(kShapeMargin_m);
   const Vec3& c3 = link_com_L_[3];
-  const Vec3 palm_L3 = tool_offset_L3_ +
-                       Vec3(0, 0, g.jaw_tip_beyond_tcp_m - g.jaw_length_m - kPalmThickness_m / 2);
+  const Vec3 palm_L3 =
+      tool_offset_L3_ + Vec3(0, 0, g.jaw_tip_beyond_tcp_m - g.jaw_length_m - kPalmThickness_m / 2);
   wrist_shape_->addChildShape(Translation(palm_L3 - c3), palm);
   wrist_shape_->addChildShape(Translation(Vec3::Zero()), jaw);
   wrist_shape_->addChildShape(Translation(Vec3::Zero()), jaw);

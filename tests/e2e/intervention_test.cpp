@@ -92,6 +92,37 @@ TEST_F(InterventionTest, AStiffValveIsTurnedByTurnDegMeasuredOnTheValve) {
   EXPECT_NEAR(m["valve_turned_deg"].get<double>(), Scenario{}.task.turn_deg, 1.0);
 }
 
+// The panel out of sight for 16 s mid-approach: the valve's uncertainty relative to the vehicle
+// grows past task.reach_max_valve_std_m (2 cm here: ~7 s without the camera), the reach pauses
+// (vehicle and arm hold, the DMP waits) and resumes once the panel is seen again; the valve is
+// turned.
+TEST_F(InterventionTest, AReachPausesWhileThePanelIsLongOutOfSightAndResumes) {
+  const Json m = RunWithDemos(R"({"camera": {"mode": "model"}, "sim": {"duration_s": 120},
+    "task": {"reach_max_valve_std_m": 0.02},
+    "camera_occlusions": [{"start_s": 10.0, "duration_s": 16.0}]})",
+                              "long_occlusion");
+  ExpectTurned(m, Scenario{});
+  const std::string events = ReadFile(dir_ / "long_occlusion" / "events.jsonl");
+  const auto paused = events.find("\"reach_paused\"");
+  const auto resumed = events.find("\"reach_resumed\"");
+  ASSERT_NE(paused, std::string::npos) << events;
+  ASSERT_NE(resumed, std::string::npos) << events;
+  EXPECT_LT(paused, resumed);
+  EXPECT_LT(events.find("\"camera_occlusion_start\""), paused);
+}
+
+// A panel that is never seen again: the reach pauses and, after task.wait_for_valve_timeout_s,
+// the episode ends lost_valve instead of closing the jaws on a dead-reckoned guess.
+TEST_F(InterventionTest, APanelNeverSeenAgainEndsLostValve) {
+  const Json m = RunWithDemos(R"({"camera": {"mode": "model"}, "sim": {"duration_s": 120},
+    "task": {"reach_max_valve_std_m": 0.02},
+    "camera_occlusions": [{"start_s": 10.0, "duration_s": 200.0}]})",
+                              "lost_for_good");
+  EXPECT_EQ(m["outcome"], "lost_valve") << m.dump(2);
+  EXPECT_NE(m["reason"].get<std::string>().find("uncertain"), std::string::npos);
+  EXPECT_TRUE(m["time_to_grasp_s"].is_null());
+}
+
 TEST_F(InterventionTest, AStartTouchingThePanelIsABadScenario) {
   const auto file = dir_.Write("touching.json", R"({"camera": {"mode": "model"},
     "vehicle": {"initial_position_W_m": [0.3, 0.0, 5.0]}})");
