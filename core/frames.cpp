@@ -38,7 +38,18 @@ Vec3 RpyFromRotation(const Mat3& R) {
 }
 
 double WrapAngle(double angle_rad) {
-  double a = std::remainder(angle_rad, 2.0 * kPi);  // in [-pi, pi]
+  // std::remainder(angle, 2 pi), in [-pi, pi]. Up to 9 rad (nearly every angle: learning a
+  // DMP wraps some 10^4 of them) without the library call, with the same result: within
+  // [-pi, pi] the angle itself (a quotient of at most 1/2 rounds to 0), beyond it the angle
+  // minus one turn, which is exact (Sterbenz).
+  const double size = std::abs(angle_rad);
+  double a = angle_rad;
+  if (!(size <= 9.0)) {  // larger, or NaN
+    a = std::remainder(angle_rad, 2.0 * kPi);
+  } else if (size > kPi) {
+    a = angle_rad - std::copysign(2.0 * kPi, angle_rad);
+    if (a == 0.0) a = std::copysign(0.0, angle_rad);  // remainder's zero has the angle's sign
+  }
   if (a <= -kPi) a += 2.0 * kPi;
   return a;
 }

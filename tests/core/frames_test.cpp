@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
 #include "core/camera_model.hpp"
 #include "core/panel_model.hpp"
 #include "core/rng.hpp"
@@ -33,6 +38,33 @@ TEST(Frames, WrapAndUnwrap) {
   EXPECT_NEAR(WrapAngle(3 * kPi + 0.1), -kPi + 0.1, 1e-12);
   EXPECT_NEAR(UnwrapNear(-3.1, 3.1), 2 * kPi - 3.1, 1e-12);
   EXPECT_NEAR(UnwrapNear(0.2, 12.6), 0.2 + 4 * kPi, 1e-12);
+}
+
+// WrapAngle skips std::remainder below 9 rad; the result must be the library's, bit for bit
+// (the sign of a zero included), on both sides of every boundary of the shortcut.
+TEST(Frames, WrapAngleIsTheLibraryRemainderBitForBit) {
+  const auto library = [](double a) {
+    double r = std::remainder(a, 2.0 * kPi);
+    if (r <= -kPi) r += 2.0 * kPi;
+    return r;
+  };
+  const auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  std::vector<double> angles;
+  for (double edge : {0.0, kPi, 2.0 * kPi, 9.0, 3.0 * kPi, 4.0 * kPi}) {
+    for (double sign : {1.0, -1.0}) {
+      double up = sign * edge, down = sign * edge;
+      for (int i = 0; i < 200;
+           ++i, up = std::nextafter(up, 100.0), down = std::nextafter(down, -100.0)) {
+        angles.push_back(up);
+        angles.push_back(down);
+      }
+    }
+  }
+  Rng rng(11, "frames_test");
+  for (int i = 0; i < 100000; ++i) angles.push_back(rng.Uniform(-12.0, 12.0));
+  for (double a : angles) EXPECT_TRUE(same_bits(WrapAngle(a), library(a))) << a;
+  EXPECT_TRUE(std::isnan(WrapAngle(std::numeric_limits<double>::quiet_NaN())));
+  EXPECT_TRUE(std::isnan(WrapAngle(std::numeric_limits<double>::infinity())));
 }
 
 TEST(Frames, PanelFrameFacesAViewerLookingAlongItsHeading) {
