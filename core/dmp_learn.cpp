@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "core/dmp.hpp"
 #include "core/dmp_internal.hpp"
@@ -13,12 +15,14 @@ namespace {
 
 using Matrix = Eigen::MatrixXd;
 using RowMatrix6 = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
+using dmp_internal::GridSample;
 using dmp_internal::LearningData;
-using dmp_internal::Traj;
 
-// A trajectory (N poses) as an N x 6 matrix, without copying.
-Eigen::Map<const RowMatrix6> AsMatrix(const Traj& t) {
-  return Eigen::Map<const RowMatrix6>(t.front().data(), static_cast<Eigen::Index>(t.size()), 6);
+// The mean targets y of the N samples as an N x 6 matrix, without copying.
+Eigen::Map<const RowMatrix6, 0, Eigen::OuterStride<>> Targets(const LearningData& data) {
+  static_assert(sizeof(GridSample) % sizeof(double) == 0);
+  return {data.samples.front().y.data(), data.N, 6,
+          Eigen::OuterStride<>(sizeof(GridSample) / sizeof(double))};
 }
 
 void CheckInputs(const std::vector<Demonstration>& demos, const DmpParams& params) {
@@ -51,35 +55,54 @@ Matrix BasisMatrix(const DmpModel& model, const LearningData& data) {
 
 // Regularised least squares H M = B for the K x 6 matrix M (step 3 of core/dmp.hpp): the
 // normal equations plus ridge * mean(diag H^T H) * (M - B(c_i)); with `pinned`, the last row
-// of M is fixed.
-Matrix SolveAttractors(const Matrix& H, const Matrix& B, const Vec6* pinned, double ridge) {
-  const Eigen::Index K = H.cols(), N = H.rows();
-  const Eigen::Index free = pinned ? K - 1 : K;
-  Matrix rhs = B;
-  if (pinned) rhs -= H.col(K - 1) * pinned->transpose();
-  Matrix A = Matrix::Zero(free, free);
-  A.selfadjointView<Eigen::Lower>().rankUpdate(H.leftCols(free).transpose());
-  A = A.selfadjointView<Eigen::Lower>();
-  Matrix b = H.leftCols(free).transpose() * rhs;
-  const double lambda = ridge * A.trace() / static_cast<double>(free);
-  for (Eigen::Index i = 0; i < free; ++i) {
-    // The target at the sample nearest the centre c_i = i T/(K-1).
-    const Eigen::Index k = static_cast<Eigen::Index>(
-        std::llround(static_cast<double>(i * (N - 1)) / static_cast<double>(K - 1)));
-    A(i, i) += lambda;
-    b.row(i) += lambda * B.row(k);
+// of M is fixed. The matrix and its factorisation depend on H alone, so the refit of step 5
+// reuses them.
+class AttractorSolver {
+ public:
+  AttractorSolver(const Matrix& H, bool pinned, double ridge)
+      : H_(H), free_(pinned ? H.cols() - 1 : H.cols()) {
+    Matrix A = Matrix::Zero(free_, free_);
+    A.selfadjointView<Eigen::Lower>().rankUpdate(H.leftCols(free_).transpose());
+    A = A.selfadjointView<Eigen::Lower>();
+    lambda_ = ridge * A.trace() / static_cast<double>(free_);
+    const Eigen::Index N = H.rows(), K = H.cols();
+    nearest_.resize(static_cast<std::size_t>(free_));
+    for (Eigen::Index i = 0; i < free_; ++i) {
+      // The target at the sample nearest the centre c_i = i T/(K-1).
+      nearest_[static_cast<std::size_t>(i)] = static_cast<Eigen::Index>(
+          std::llround(static_cast<double>(i * (N - 1)) / static_cast<double>(K - 1)));
+      A(i, i) += lambda_;
+    }
+    ldlt_.compute(A);
+    if (ldlt_.info() != Eigen::Success || !(ldlt_.rcond() > 1e-15)) {
+      throw std::invalid_argument(
+          "LearnDmp: the attractors are not identifiable (singular least squares); use fewer "
+          "Gaussians (dmp.num_basis), more samples (dmp.num_samples) or a dmp.ridge > 0");
+    }
   }
-  Eigen::LDLT<Matrix> ldlt(A);
-  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-15)) {
-    throw std::invalid_argument(
-        "LearnDmp: the attractors are not identifiable (singular least squares); use fewer "
-        "Gaussians (dmp.num_basis), more samples (dmp.num_samples) or a dmp.ridge > 0");
+
+  // B: N x 6 targets; pinned: the last row of M when constructed with `pinned`.
+  template <typename TargetMatrix>
+  Matrix Solve(const TargetMatrix& B, const Vec6* pinned) const {
+    const Eigen::Index K = H_.cols();
+    Matrix rhs = B;
+    if (pinned) rhs -= H_.col(K - 1) * pinned->transpose();
+    Matrix b = H_.leftCols(free_).transpose() * rhs;
+    for (Eigen::Index i = 0; i < free_; ++i)
+      b.row(i) += lambda_ * B.row(nearest_[static_cast<std::size_t>(i)]);
+    Matrix M(K, 6);
+    M.topRows(free_) = ldlt_.solve(b);
+    if (pinned) M.row(K - 1) = pinned->transpose();
+    return M;
   }
-  Matrix M(K, 6);
-  M.topRows(free) = ldlt.solve(b);
-  if (pinned) M.row(K - 1) = pinned->transpose();
-  return M;
-}
+
+ private:
+  const Matrix& H_;
+  Eigen::Index free_;
+  double lambda_ = 0.0;
+  std::vector<Eigen::Index> nearest_;
+  Eigen::LDLT<Matrix> ldlt_;
+};
 
 // The h_i-weighted residual covariances S_i / sum_k h_ik of step 4. With the mean target
 // ybar_k and the across-demonstration covariance C_k at each sample,
@@ -90,12 +113,12 @@ std::vector<Mat6> ResidualCovariances(const LearningData& data, const Matrix& H,
   std::vector<Mat6> S(static_cast<std::size_t>(K), Mat6::Zero());
   std::vector<double> wsum(static_cast<std::size_t>(K), 0.0);
   for (int k = 0; k < data.N; ++k) {
-    const auto s = static_cast<std::size_t>(k);
+    const GridSample& s = data.samples[static_cast<std::size_t>(k)];
     for (Eigen::Index i = 0; i < K; ++i) {
       const double h = H(k, i);
       if (h == 0.0) continue;
-      const Vec6 e = data.y[s] - MU.row(i).transpose();
-      S[i].noalias() += h * (data.y_cov[s] + e * e.transpose());
+      const Vec6 e = s.y - MU.row(i).transpose();
+      S[i].noalias() += h * (s.y_cov + e * e.transpose());
       wsum[i] += h;
     }
   }
@@ -141,19 +164,19 @@ std::vector<Mat6> LearnStiffness(const LearningData& data, const Matrix& H, cons
 
 // Step 5 of core/dmp.hpp: with m_i = K_i mu_i the problem is linear with the same H.
 Matrix RefitAttractors(const LearningData& data, const Matrix& H, const std::vector<Mat6>& Kp,
-                       const Vec6* pinned, double kv, double ridge) {
+                       const AttractorSolver& solver, const Vec6* pinned, double kv) {
   Matrix B(data.N, 6);
   for (int k = 0; k < data.N; ++k) {
-    const auto s = static_cast<std::size_t>(k);
+    const GridSample& s = data.samples[static_cast<std::size_t>(k)];
     Mat6 Keff = Mat6::Zero();
     for (Eigen::Index i = 0; i < H.cols(); ++i) {
       if (H(k, i) != 0.0) Keff += H(k, i) * Kp[static_cast<std::size_t>(i)];
     }
-    B.row(k) = (data.xdd[s] + kv * data.xd[s] + Keff * data.x[s]).transpose();
+    B.row(k) = (s.xdd + kv * s.xd + Keff * s.x).transpose();
   }
   Vec6 pinned_m;
   if (pinned) pinned_m = Kp.back() * *pinned;
-  Matrix M = SolveAttractors(H, B, pinned ? &pinned_m : nullptr, ridge);
+  Matrix M = solver.Solve(B, pinned ? &pinned_m : nullptr);
   for (Eigen::Index i = 0; i < M.rows(); ++i) {
     M.row(i) = Kp[static_cast<std::size_t>(i)].ldlt().solve(Vec6(M.row(i).transpose())).transpose();
   }
@@ -161,7 +184,9 @@ Matrix RefitAttractors(const LearningData& data, const Matrix& H, const std::vec
   return M;
 }
 
-DmpModel ModelFrame(const LearningData& data, const DmpParams& params) {
+// The model without attractors and stiffness; takes data->mean_pose.
+DmpModel ModelFrame(LearningData* data_in, const DmpParams& params) {
+  const LearningData& data = *data_in;
   DmpModel model;
   model.params = params;
   model.duration_s = data.T;
@@ -172,7 +197,7 @@ DmpModel ModelFrame(const LearningData& data, const DmpParams& params) {
   for (int i = 0; i < K; ++i) model.centers_s.push_back(data.T * i / (K - 1));
   model.start = data.mean_pose.front();
   model.goal << data.mean_pose.back().head<3>(), data.goal_rpy;
-  model.mean_pose = data.mean_pose;
+  model.mean_pose = std::move(data_in->mean_pose);
   return model;
 }
 
@@ -181,15 +206,16 @@ DmpModel ModelFrame(const LearningData& data, const DmpParams& params) {
 DmpModel LearnDmp(const std::vector<Demonstration>& demos, const DmpParams& params) {
   CheckInputs(demos, params);
   const double kv = params.kv_mode == "critical" ? 2.0 * std::sqrt(params.kp) : params.kv;
-  const LearningData data = dmp_internal::PreprocessDemonstrations(demos, params, kv);
-  DmpModel model = ModelFrame(data, params);
+  LearningData data = dmp_internal::PreprocessDemonstrations(demos, params, kv);
+  DmpModel model = ModelFrame(&data, params);
   const Matrix H = BasisMatrix(model, data);
   const Vec6* pinned = params.pin_goal ? &data.goal_coords : nullptr;
-  Matrix MU = SolveAttractors(H, AsMatrix(data.y), pinned, params.ridge);
+  const AttractorSolver solver(H, pinned != nullptr, params.ridge);
+  Matrix MU = solver.Solve(Targets(data), pinned);
   if (params.stiffness == "learned") {
     model.stiffness = LearnStiffness(data, H, MU, params);
     if (params.refit_attractors) {
-      MU = RefitAttractors(data, H, model.stiffness, pinned, kv, params.ridge);
+      MU = RefitAttractors(data, H, model.stiffness, solver, pinned, kv);
     }
   } else {
     model.stiffness.assign(static_cast<std::size_t>(params.num_basis),

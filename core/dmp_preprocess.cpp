@@ -43,12 +43,18 @@ void SmoothInto(const Traj& in, int width, Traj* out) {
   }
 }
 
-// Central differences inside, one-sided at the two ends.
-void DifferentiateInto(const Traj& in, double dt, Traj* out) {
-  const std::size_t N = in.size();
-  (*out)[0] = (in[1] - in[0]) / dt;
-  (*out)[N - 1] = (in[N - 1] - in[N - 2]) / dt;
-  for (std::size_t k = 1; k + 1 < N; ++k) (*out)[k] = (in[k + 1] - in[k - 1]) / (2.0 * dt);
+// Central differences inside, one-sided at the two ends; in place.
+void Differentiate(double dt, Traj* v) {
+  const std::size_t N = v->size();
+  Traj& x = *v;
+  Vec6 previous = x[0];
+  x[0] = (x[1] - x[0]) / dt;
+  for (std::size_t k = 1; k + 1 < N; ++k) {
+    const Vec6 current = x[k];
+    x[k] = (x[k + 1] - previous) / (2.0 * dt);
+    previous = current;
+  }
+  x[N - 1] = (x[N - 1] - previous) / dt;
 }
 
 // Quaternion mode: the orientation of every pose becomes the rotation vector of
@@ -62,17 +68,15 @@ void ToRotationVectors(const Mat3& R_goal, Traj* poses) {
   }
 }
 
-// Mean pose in rpy from the mean in learning coordinates (quaternion mode), unwrapped from
-// the goal backwards.
-Traj MeanPoseFromRotationVectors(const Traj& mean_z, const Mat3& R_goal, const Vec3& goal_rpy) {
-  Traj out(mean_z.size());
+// Quaternion mode: the mean pose in rpy from the mean in learning coordinates, in place,
+// unwrapped from the goal backwards.
+void MeanPoseFromRotationVectors(const Mat3& R_goal, const Vec3& goal_rpy, Traj* mean) {
   Vec3 reference = goal_rpy;
-  for (std::size_t k = mean_z.size(); k-- > 0;) {
-    const Mat3 R = ExpRotation(Vec3(mean_z[k].tail<3>())).toRotationMatrix() * R_goal;
+  for (auto it = mean->rbegin(); it != mean->rend(); ++it) {
+    const Mat3 R = ExpRotation(Vec3(it->tail<3>())).toRotationMatrix() * R_goal;
     reference = UnwrapRpyNear(RpyFromRotation(R), reference);
-    out[k] << mean_z[k].head<3>(), reference;
+    it->tail<3>() = reference;
   }
-  return out;
 }
 
 // Quaternion mode: R_goal, the Karcher mean of the end orientations, through its rpy (so a
@@ -89,26 +93,22 @@ Vec3 QuaternionGoalRpy(const std::vector<Demonstration>& demos, int N, const Vec
   return UnwrapRpyNear(RpyFromRotation(MeanRotation(ends)), mean_end);
 }
 
-// Per-sample sums over the demonstrations.
-struct Accumulator {
-  int count = 0;
-  std::vector<Mat6> m2;  // Welford's co-moment of the target
-
-  void Add(const Traj& x, const Traj& xd, const Traj& xdd, double kp, double kv, LearningData* d) {
-    ++count;
-    const double inv_m = 1.0 / d->num_demos;
-    for (int k = 0; k < d->N; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      d->x[i] += x[i] * inv_m;
-      d->xd[i] += xd[i] * inv_m;
-      d->xdd[i] += xdd[i] * inv_m;
-      const Vec6 y = x[i] + xd[i] * (kv / kp) + xdd[i] / kp;
-      const Vec6 delta = y - d->y[i];
-      d->y[i] += delta / count;
-      m2[i].noalias() += delta * (y - d->y[i]).transpose();
-    }
+// Adds one demonstration (pose, velocity, acceleration on the grid) to the per-sample means
+// and to Welford's co-moment of the target (in y_cov, made the covariance once all are in).
+void Accumulate(const Traj& x, const Traj& xd, const Traj& xdd, int count, double kp, double kv,
+                LearningData* d) {
+  const double inv_m = 1.0 / d->num_demos;
+  for (std::size_t k = 0; k < d->samples.size(); ++k) {
+    GridSample& s = d->samples[k];
+    s.x += x[k] * inv_m;
+    s.xd += xd[k] * inv_m;
+    s.xdd += xdd[k] * inv_m;
+    const Vec6 y = x[k] + xd[k] * (kv / kp) + xdd[k] / kp;
+    const Vec6 delta = y - s.y;
+    s.y += delta / count;
+    s.y_cov.noalias() += delta * (y - s.y).transpose();
   }
-};
+}
 
 }  // namespace
 
@@ -132,33 +132,40 @@ LearningData PreprocessDemonstrations(const std::vector<Demonstration>& demos, c
   for (const auto& demo : demos) d.T += demo.duration_s() / d.num_demos;
   d.dt = d.T / (d.N - 1);
   const auto N = static_cast<std::size_t>(d.N);
-  for (Traj* t : {&d.x, &d.xd, &d.xdd, &d.y}) t->assign(N, Vec6::Zero());
-  Traj pose(N), smooth(N), vel(N), acc(N);
+  d.samples.assign(N, {Vec6::Zero(), Vec6::Zero(), Vec6::Zero(), Vec6::Zero(), Mat6::Zero()});
   const Vec3 reference = demos.front().rpy_VE_rad.front();
   const bool quaternion = p.orientation == "quaternion";
-  if (quaternion) d.goal_rpy = QuaternionGoalRpy(demos, d.N, reference, &pose);
-  const Mat3 R_goal = RotationFromRpy(d.goal_rpy);
-  Accumulator sums{0, std::vector<Mat6>(N, Mat6::Zero())};
-  for (const auto& demo : demos) {
-    ResampleInto(demo, d.N, reference, &pose);
-    if (quaternion) ToRotationVectors(R_goal, &pose);
-    SmoothInto(pose, p.smoothing_points, &smooth);
-    DifferentiateInto(smooth, d.dt, &vel);
-    SmoothInto(vel, p.smoothing_points, &smooth);
-    DifferentiateInto(smooth, d.dt, &acc);
-    sums.Add(pose, vel, acc, p.kp, kv, &d);
+  Mat3 R_goal = Mat3::Identity();
+  {
+    Traj pose(N), vel(N), acc(N);
+    if (quaternion) {
+      d.goal_rpy = QuaternionGoalRpy(demos, d.N, reference, &pose);
+      R_goal = RotationFromRpy(d.goal_rpy);
+    }
+    int count = 0;
+    for (const auto& demo : demos) {
+      ResampleInto(demo, d.N, reference, &pose);
+      if (quaternion) ToRotationVectors(R_goal, &pose);
+      SmoothInto(pose, p.smoothing_points, &vel);
+      Differentiate(d.dt, &vel);
+      SmoothInto(vel, p.smoothing_points, &acc);
+      Differentiate(d.dt, &acc);
+      Accumulate(pose, vel, acc, ++count, p.kp, kv, &d);
+    }
   }
-  d.y_cov.resize(N);
-  for (std::size_t k = 0; k < N; ++k) {
-    d.y_cov[k] = (0.5 / d.num_demos) * (sums.m2[k] + sums.m2[k].transpose());
+  for (GridSample& s : d.samples) {
+    const Mat6 m2 = s.y_cov;
+    s.y_cov = (0.5 / d.num_demos) * (m2 + m2.transpose());
   }
+  // The unsmoothed mean, in p and rpy (quaternion mode: from the rotation vectors).
+  d.mean_pose.resize(N);
+  for (std::size_t k = 0; k < N; ++k) d.mean_pose[k] = d.samples[k].x;
   if (quaternion) {
-    d.mean_pose = MeanPoseFromRotationVectors(d.x, R_goal, d.goal_rpy);
-    d.goal_coords << d.x.back().head<3>(), Vec3::Zero();  // the chart's origin
+    MeanPoseFromRotationVectors(R_goal, d.goal_rpy, &d.mean_pose);
+    d.goal_coords << d.samples.back().x.head<3>(), Vec3::Zero();  // the chart's origin
   } else {
-    d.mean_pose = d.x;  // the unsmoothed mean, in p and rpy
-    d.goal_rpy = d.x.back().tail<3>();
-    d.goal_coords = d.x.back();
+    d.goal_rpy = d.samples.back().x.tail<3>();
+    d.goal_coords = d.samples.back().x;
   }
   return d;
 }

@@ -13,14 +13,19 @@ namespace valvesim::dmp_internal {
 
 using Traj = std::vector<Vec6>;
 
+/// One sample of the grid: means over the demonstrations, learning coordinates.
+struct GridSample {
+  Vec6 x, xd, xdd;  // pose, velocity and acceleration
+  Vec6 y;           // target x + xd kv/kp + xdd/kp
+  Mat6 y_cov;       // across-demonstration covariance of the target
+};
+
 struct LearningData {
   int num_demos = 0;
   int N = 0;                        // samples per demonstration on the grid
   double T = 0.0;                   // mean duration, s
   double dt = 0.0;                  // grid step T/(N-1), s
-  Traj x, xd, xdd;                  // means over the demonstrations, learning coordinates
-  Traj y;                           // mean target x + xd kv/kp + xdd/kp
-  std::vector<Mat6> y_cov;          // across-demonstration covariance of the target, per sample
+  std::vector<GridSample> samples;  // N, in one block: learning touches little memory
   Traj mean_pose;                   // p and rpy, mean over the demonstrations (unsmoothed)
   Vec6 goal_coords = Vec6::Zero();  // the mean end pose in learning coordinates
   Vec3 goal_rpy = Vec3::Zero();     // the goal orientation (quaternion mode: R_goal's rpy)
