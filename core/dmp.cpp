@@ -29,6 +29,13 @@ double MinJerk(double u) { return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u); }
 
 namespace dmp_internal {
 
+int BasisWindowReach(const DmpModel& m) {
+  // Centres are equally spaced (DmpModelProblem): only those within sqrt(2 cutoff) sigma of
+  // the nearest one can carry weight; one more on each side for rounding.
+  const double sigma = std::sqrt(m.variance_s2);
+  return static_cast<int>(std::ceil(std::sqrt(2.0 * kWeightCutoff) * sigma / CenterSpacing(m))) + 1;
+}
+
 void BasisWeightsWindow(const DmpModel& m, double tau_s, double* h, int* lo, int* hi) {
   const int K = m.num_basis();
   if (tau_s >= m.duration_s) {  // past the end blend: the last attractor alone
@@ -37,11 +44,8 @@ void BasisWeightsWindow(const DmpModel& m, double tau_s, double* h, int* lo, int
     h[K - 1] = 1.0;
     return;
   }
-  // Centres are equally spaced (DmpModelProblem): only those within sqrt(2 cutoff) sigma of
-  // the nearest one can carry weight; one more on each side for rounding.
   const double dc = CenterSpacing(m);
-  const double sigma = std::sqrt(m.variance_s2);
-  const int reach = static_cast<int>(std::ceil(std::sqrt(2.0 * kWeightCutoff) * sigma / dc)) + 1;
+  const int reach = BasisWindowReach(m);
   const int nearest = static_cast<int>(std::clamp(std::round(tau_s / dc), 0.0, K - 1.0));
   *lo = std::max(0, nearest - reach);
   *hi = std::min(K, nearest + reach + 1);

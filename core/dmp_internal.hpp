@@ -84,6 +84,10 @@ inline double CenterSpacing(const DmpModel& m) {
   return m.duration_s / static_cast<double>(m.num_basis() - 1);
 }
 
+/// How many centres on either side of the nearest one can carry weight: [*lo, *hi) of
+/// BasisWeightsWindow spans at most 2 reach + 1 centres.
+int BasisWindowReach(const DmpModel& model);
+
 /// The weights of DmpBasisWeights at tau_s, written only for i in [*lo, *hi) (all others are
 /// exactly 0). No allocation.
 void BasisWeightsWindow(const DmpModel& model, double tau_s, double* h, int* lo, int* hi);

@@ -1,6 +1,7 @@
 // LearnDmp: attractors by regularised least squares, stiffness from the residual covariance
 // (the steps are documented in core/dmp.hpp; preprocessing is core/dmp_preprocess.cpp).
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -14,16 +15,8 @@ namespace valvesim {
 namespace {
 
 using Matrix = Eigen::MatrixXd;
-using RowMatrix6 = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
 using dmp_internal::GridSample;
 using dmp_internal::LearningData;
-
-// The mean targets y of the N samples as an N x 6 matrix, without copying.
-Eigen::Map<const RowMatrix6, 0, Eigen::OuterStride<>> Targets(const LearningData& data) {
-  static_assert(sizeof(GridSample) % sizeof(double) == 0);
-  return {data.samples.front().y.data(), data.N, 6,
-          Eigen::OuterStride<>(sizeof(GridSample) / sizeof(double))};
-}
 
 void CheckInputs(const std::vector<Demonstration>& demos, const DmpParams& params) {
   std::string text;
@@ -41,17 +34,43 @@ void CheckInputs(const std::vector<Demonstration>& demos, const DmpParams& param
   }
 }
 
-// Row k: the weights at tau_k.
-Matrix BasisMatrix(const DmpModel& model, const LearningData& data) {
-  const int K = model.num_basis();
-  Matrix H(data.N, K);
-  std::vector<double> h(static_cast<std::size_t>(K));
-  for (int k = 0; k < data.N; ++k) {
-    DmpBasisWeights(model, k * data.dt, h.data());
-    for (int i = 0; i < K; ++i) H(k, i) = h[static_cast<std::size_t>(i)];
+// The basis matrix H (N x K, H(k, i) = h_i(tau_k)) by rows of the same width W: each row is
+// the window of its non-zero weights (core/dmp.cpp), so the products below cost N W^2, not
+// N K^2, with the same sums (the entries left out are exactly 0).
+class Basis {
+ public:
+  Basis(const DmpModel& model, const LearningData& data)
+      : K_(model.num_basis()),
+        W_(std::min(K_, 2 * dmp_internal::BasisWindowReach(model) + 1)),
+        first_(static_cast<std::size_t>(data.N)),
+        h_(static_cast<std::size_t>(data.N) * static_cast<std::size_t>(W_)) {
+    std::vector<double> h(static_cast<std::size_t>(K_));
+    for (int k = 0; k < data.N; ++k) {
+      int lo = 0, hi = 0;
+      dmp_internal::BasisWeightsWindow(model, k * data.dt, h.data(), &lo, &hi);
+      const int first = std::min(lo, K_ - W_);  // hi - lo <= W
+      first_[static_cast<std::size_t>(k)] = first;
+      double* row = &h_[static_cast<std::size_t>(k) * static_cast<std::size_t>(W_)];
+      for (int j = 0; j < W_; ++j) {
+        const int i = first + j;
+        row[j] = i >= lo && i < hi ? h[static_cast<std::size_t>(i)] : 0.0;
+      }
+    }
   }
-  return H;
-}
+
+  int cols() const { return K_; }
+  int width() const { return W_; }
+  // Row k holds H(k, first(k) + j), j < width().
+  int first(int k) const { return first_[static_cast<std::size_t>(k)]; }
+  const double* row(int k) const {
+    return &h_[static_cast<std::size_t>(k) * static_cast<std::size_t>(W_)];
+  }
+
+ private:
+  int K_, W_;
+  std::vector<int> first_;
+  std::vector<double> h_;
+};
 
 // Regularised least squares H M = B for the K x 6 matrix M (step 3 of core/dmp.hpp): the
 // normal equations plus ridge * mean(diag H^T H) * (M - B(c_i)); with `pinned`, the last row
@@ -59,17 +78,24 @@ Matrix BasisMatrix(const DmpModel& model, const LearningData& data) {
 // reuses them.
 class AttractorSolver {
  public:
-  AttractorSolver(const Matrix& H, bool pinned, double ridge)
-      : H_(H), free_(pinned ? H.cols() - 1 : H.cols()) {
+  AttractorSolver(const Basis& H, int N, bool pinned, double ridge)
+      : H_(H), N_(N), free_(pinned ? H.cols() - 1 : H.cols()) {
+    // The lower triangle of H^T H over the free columns, then mirrored.
     Matrix A = Matrix::Zero(free_, free_);
-    A.selfadjointView<Eigen::Lower>().rankUpdate(H.leftCols(free_).transpose());
+    for (int k = 0; k < N; ++k) {
+      const double* h = H.row(k);
+      const int first = H.first(k);
+      for (int a = 0; a < H.width() && first + a < free_; ++a) {
+        for (int b = 0; b <= a; ++b) A(first + a, first + b) += h[a] * h[b];
+      }
+    }
     A = A.selfadjointView<Eigen::Lower>();
     lambda_ = ridge * A.trace() / static_cast<double>(free_);
-    const Eigen::Index N = H.rows(), K = H.cols();
+    const int K = H.cols();
     nearest_.resize(static_cast<std::size_t>(free_));
-    for (Eigen::Index i = 0; i < free_; ++i) {
+    for (int i = 0; i < free_; ++i) {
       // The target at the sample nearest the centre c_i = i T/(K-1).
-      nearest_[static_cast<std::size_t>(i)] = static_cast<Eigen::Index>(
+      nearest_[static_cast<std::size_t>(i)] = static_cast<int>(
           std::llround(static_cast<double>(i * (N - 1)) / static_cast<double>(K - 1)));
       A(i, i) += lambda_;
     }
@@ -81,15 +107,26 @@ class AttractorSolver {
     }
   }
 
-  // B: N x 6 targets; pinned: the last row of M when constructed with `pinned`.
-  template <typename TargetMatrix>
-  Matrix Solve(const TargetMatrix& B, const Vec6* pinned) const {
-    const Eigen::Index K = H_.cols();
-    Matrix rhs = B;
-    if (pinned) rhs -= H_.col(K - 1) * pinned->transpose();
-    Matrix b = H_.leftCols(free_).transpose() * rhs;
-    for (Eigen::Index i = 0; i < free_; ++i)
-      b.row(i) += lambda_ * B.row(nearest_[static_cast<std::size_t>(i)]);
+  // target(k): the 6-vector B_k of sample k, taken once per sample in order; pinned: the last
+  // row of M when constructed with `pinned`.
+  template <typename Target>
+  Matrix Solve(const Target& target, const Vec6* pinned) const {
+    const int K = H_.cols();
+    Matrix b = Matrix::Zero(free_, 6);
+    Matrix at_centres(free_, 6);  // B at the samples nearest the centres
+    std::size_t next = 0;
+    for (int k = 0; k < N_; ++k) {
+      const Vec6 B = target(k);
+      while (next < nearest_.size() && nearest_[next] == k) at_centres.row(next++) = B.transpose();
+      const double* h = H_.row(k);
+      const int first = H_.first(k);
+      Vec6 r = B;
+      if (pinned && first + H_.width() == K) r -= h[K - 1 - first] * *pinned;
+      for (int a = 0; a < H_.width() && first + a < free_; ++a) {
+        b.row(first + a) += h[a] * r.transpose();
+      }
+    }
+    b += lambda_ * at_centres;
     Matrix M(K, 6);
     M.topRows(free_) = ldlt_.solve(b);
     if (pinned) M.row(K - 1) = pinned->transpose();
@@ -97,10 +134,11 @@ class AttractorSolver {
   }
 
  private:
-  const Matrix& H_;
-  Eigen::Index free_;
+  const Basis& H_;
+  int N_;
+  int free_;
   double lambda_ = 0.0;
-  std::vector<Eigen::Index> nearest_;
+  std::vector<int> nearest_;
   Eigen::LDLT<Matrix> ldlt_;
 };
 
@@ -108,16 +146,18 @@ class AttractorSolver {
 // ybar_k and the across-demonstration covariance C_k at each sample,
 // sum_m (y_mk - mu)(y_mk - mu)^T = M (C_k + (ybar_k - mu)(ybar_k - mu)^T), so the work is
 // per sample, not per sample and demonstration.
-std::vector<Mat6> ResidualCovariances(const LearningData& data, const Matrix& H, const Matrix& MU) {
-  const Eigen::Index K = H.cols();
+std::vector<Mat6> ResidualCovariances(const LearningData& data, const Basis& H, const Matrix& MU) {
+  const int K = H.cols();
   std::vector<Mat6> S(static_cast<std::size_t>(K), Mat6::Zero());
   std::vector<double> wsum(static_cast<std::size_t>(K), 0.0);
   for (int k = 0; k < data.N; ++k) {
     const GridSample& s = data.samples[static_cast<std::size_t>(k)];
-    for (Eigen::Index i = 0; i < K; ++i) {
-      const double h = H(k, i);
+    const double* row = H.row(k);
+    for (int j = 0; j < H.width(); ++j) {
+      const double h = row[j];
       if (h == 0.0) continue;
-      const Vec6 e = s.y - MU.row(i).transpose();
+      const auto i = static_cast<std::size_t>(H.first(k) + j);
+      const Vec6 e = s.y - MU.row(static_cast<Eigen::Index>(i)).transpose();
       S[i].noalias() += h * (s.y_cov + e * e.transpose());
       wsum[i] += h;
     }
@@ -130,7 +170,7 @@ std::vector<Mat6> ResidualCovariances(const LearningData& data, const Matrix& H,
 constexpr double kFollowingStiffness = 20.0;
 
 // Step 4 of core/dmp.hpp: W_i = (S_i + reg I)^-1, eigenvalues rescaled together.
-std::vector<Mat6> LearnStiffness(const LearningData& data, const Matrix& H, const Matrix& MU,
+std::vector<Mat6> LearnStiffness(const LearningData& data, const Basis& H, const Matrix& MU,
                                  const DmpParams& p) {
   const std::vector<Mat6> S = ResidualCovariances(data, H, MU);
   std::vector<Mat6> V(S.size());
@@ -163,20 +203,20 @@ std::vector<Mat6> LearnStiffness(const LearningData& data, const Matrix& H, cons
 }
 
 // Step 5 of core/dmp.hpp: with m_i = K_i mu_i the problem is linear with the same H.
-Matrix RefitAttractors(const LearningData& data, const Matrix& H, const std::vector<Mat6>& Kp,
+Matrix RefitAttractors(const LearningData& data, const Basis& H, const std::vector<Mat6>& Kp,
                        const AttractorSolver& solver, const Vec6* pinned, double kv) {
-  Matrix B(data.N, 6);
-  for (int k = 0; k < data.N; ++k) {
+  const auto target = [&](int k) {
     const GridSample& s = data.samples[static_cast<std::size_t>(k)];
+    const double* row = H.row(k);
     Mat6 Keff = Mat6::Zero();
-    for (Eigen::Index i = 0; i < H.cols(); ++i) {
-      if (H(k, i) != 0.0) Keff += H(k, i) * Kp[static_cast<std::size_t>(i)];
+    for (int j = 0; j < H.width(); ++j) {
+      if (row[j] != 0.0) Keff += row[j] * Kp[static_cast<std::size_t>(H.first(k) + j)];
     }
-    B.row(k) = (s.xdd + kv * s.xd + Keff * s.x).transpose();
-  }
+    return Vec6(s.xdd + kv * s.xd + Keff * s.x);
+  };
   Vec6 pinned_m;
   if (pinned) pinned_m = Kp.back() * *pinned;
-  Matrix M = solver.Solve(B, pinned ? &pinned_m : nullptr);
+  Matrix M = solver.Solve(target, pinned ? &pinned_m : nullptr);
   for (Eigen::Index i = 0; i < M.rows(); ++i) {
     M.row(i) = Kp[static_cast<std::size_t>(i)].ldlt().solve(Vec6(M.row(i).transpose())).transpose();
   }
@@ -208,10 +248,11 @@ DmpModel LearnDmp(const std::vector<Demonstration>& demos, const DmpParams& para
   const double kv = params.kv_mode == "critical" ? 2.0 * std::sqrt(params.kp) : params.kv;
   LearningData data = dmp_internal::PreprocessDemonstrations(demos, params, kv);
   DmpModel model = ModelFrame(&data, params);
-  const Matrix H = BasisMatrix(model, data);
+  const Basis H(model, data);
   const Vec6* pinned = params.pin_goal ? &data.goal_coords : nullptr;
-  const AttractorSolver solver(H, pinned != nullptr, params.ridge);
-  Matrix MU = solver.Solve(Targets(data), pinned);
+  const AttractorSolver solver(H, data.N, pinned != nullptr, params.ridge);
+  Matrix MU =
+      solver.Solve([&](int k) { return data.samples[static_cast<std::size_t>(k)].y; }, pinned);
   if (params.stiffness == "learned") {
     model.stiffness = LearnStiffness(data, H, MU, params);
     if (params.refit_attractors) {
