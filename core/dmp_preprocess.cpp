@@ -11,14 +11,15 @@ namespace {
 // N poses (p, rpy) at equal steps over the demonstration's own duration, linear interpolation.
 // The angles are unwrapped along the way, the first one moved by whole turns to within pi of
 // `start_reference` (the first demonstration's start), so demonstrations average angle by
-// angle.
-void ResampleInto(const Demonstration& d, int N, const Vec3& start_reference, Traj* out) {
+// angle. Only the poses from `first` on are written (the angles are unwrapped all the same).
+void ResampleInto(const Demonstration& d, int N, const Vec3& start_reference, Traj* out,
+                  int first = 0) {
   const double t0 = d.t_s.front();
   const double D = d.duration_s();
   std::size_t j = 0;
   Vec3 a = UnwrapRpyNear(d.rpy_VE_rad[0], start_reference);
   Vec3 b = UnwrapRpyNear(d.rpy_VE_rad[1], a);
-  for (int k = 0; k < N; ++k) {
+  for (int k = first; k < N; ++k) {
     const double t = k == N - 1 ? d.t_s.back() : t0 + D * k / (N - 1);
     while (j + 2 < d.t_s.size() && d.t_s[j + 1] < t) {
       ++j;
@@ -86,7 +87,7 @@ Vec3 QuaternionGoalRpy(const std::vector<Demonstration>& demos, int N, const Vec
   std::vector<Mat3> ends;
   Vec3 mean_end = Vec3::Zero();
   for (const auto& d : demos) {
-    ResampleInto(d, N, reference, scratch);
+    ResampleInto(d, N, reference, scratch, N - 1);  // the end alone
     mean_end += scratch->back().tail<3>() / static_cast<double>(demos.size());
     ends.push_back(RotationFromRpy(Vec3(scratch->back().tail<3>())));
   }
