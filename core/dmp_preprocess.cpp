@@ -58,13 +58,21 @@ void Differentiate(double dt, Traj* v) {
   x[N - 1] = (x[N - 1] - previous) / dt;
 }
 
+// The unit quaternion of RotationFromRpy(rpy): Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Quaterniond QuaternionFromRpy(const Vec3& rpy) {
+  return Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+         Eigen::AngleAxisd(rpy.x(), Vec3::UnitX());
+}
+
 // Quaternion mode: the orientation of every pose becomes the rotation vector of
-// R_VE R_goal^T, continuous along the demonstration from its end (the principal value).
-void ToRotationVectors(const Mat3& R_goal, Traj* poses) {
+// R_VE R_goal^T, continuous along the demonstration from its end (the principal value). In
+// quaternions, without the rotation matrices: a third less work, the same to round-off.
+void ToRotationVectors(const Vec3& goal_rpy, Traj* poses) {
+  const Eigen::Quaterniond q_goal_inverse = QuaternionFromRpy(goal_rpy).conjugate();
   Vec3 reference = Vec3::Zero();
   for (auto it = poses->rbegin(); it != poses->rend(); ++it) {
-    const Mat3 R_rel = RotationFromRpy(Vec3(it->tail<3>())) * R_goal.transpose();
-    reference = UnwrapRotationVector(LogRotation(R_rel), reference);
+    const Eigen::Quaterniond q_rel = QuaternionFromRpy(Vec3(it->tail<3>())) * q_goal_inverse;
+    reference = UnwrapRotationVector(LogRotation(q_rel), reference);
     it->tail<3>() = reference;
   }
 }
@@ -146,7 +154,7 @@ LearningData PreprocessDemonstrations(const std::vector<Demonstration>& demos, c
     int count = 0;
     for (const auto& demo : demos) {
       ResampleInto(demo, d.N, reference, &pose);
-      if (quaternion) ToRotationVectors(R_goal, &pose);
+      if (quaternion) ToRotationVectors(d.goal_rpy, &pose);
       SmoothInto(pose, p.smoothing_points, &vel);
       Differentiate(d.dt, &vel);
       SmoothInto(vel, p.smoothing_points, &acc);
