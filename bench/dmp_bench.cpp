@@ -1,7 +1,9 @@
 // Cost of the DMP: the acceleration query, one reproduction step of the closed loop, and
 // learning. The target case is learning from 8 demonstrations of 500 samples, 6-D, 30
 // Gaussians (BM_LearnDmp/8/500/500/...) and one integration substep (BM_DmpReproducerStep with
-// dt = max_substep_s = 10 ms).
+// dt = max_substep_s = 10 ms). Learning is repeated in process, so it measures the arithmetic
+// and the allocator's reuse of ~350 kB; a first call also pays the page faults of that memory.
+// The numbers and what bounds them: docs/dmp.md, "Speed".
 #include <benchmark/benchmark.h>
 
 #include "core/dmp.hpp"
