@@ -27,7 +27,8 @@ struct ControllerParams {
   double align_enter_deg = 2.0;       // the vehicle starts aligning the approach above this
   double align_exit_deg = 0.75;       // ... and stops below this
   // Keep-out: the arm's joints and the hull keep this far in front of the panel face.
-  double keep_out_m = 0.05;
+  double keep_out_m = 0.03;
+  double keep_out_gain_1_s = 0.8;  // approach speed allowed per metre of margin; back-off speed
 
   template <class A>
   void Serialize(A* a) {
@@ -78,6 +79,12 @@ struct ControllerParams {
                      "swings closer; 0 turns the keep-out off, m",
               .min = 0.0,
               .max = 1.0});
+    a->Visit("keep_out_gain_1_s", &keep_out_gain_1_s,
+             {.doc = "keep-out: the vehicle approaches the face no faster than this times the "
+                     "clearance's margin over keep_out_m, and backs off at this times what the "
+                     "clearance lacks, 1/s",
+              .min = 0.0,
+              .exclusive_min = true});
     // Hysteresis: each level hands over only once well inside the other's region.
     a->Check(align_exit_deg <= align_enter_deg, "align_exit_deg",
              "align_exit_deg <= align_enter_deg", [&] {

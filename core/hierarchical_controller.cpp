@@ -145,23 +145,21 @@ void HierarchicalController::KeepOut(const DesiredEePose& target, const ArmJoint
                                      Plan* plan) const {
   if (!target.X_BF || params_.keep_out_m <= 0.0) return;
   const double hull = HullFaceClearance_m(hull_B_, *target.X_BF);
-  const double arm_goal = ArmFaceClearance_m(arm_, *target.X_BF, plan->q_target);
-  plan->face_clearance_m = std::min(hull, arm_goal);
-  const double needed = params_.keep_out_m + (level_ == ControlLevel::kBackOff
-                                                  ? kKeepOutHysteresis_m
-                                                  : -kKeepOutTolerance_m);
+  // The arm's configuration for the target, and on the way there from where the arm is (the
+  // joints' servos move about straight in joint space).
+  double arm = std::numeric_limits<double>::infinity();
+  for (const double f : {0.25, 0.5, 0.75, 1.0}) {
+    arm = std::min(arm, ArmFaceClearance_m(arm_, *target.X_BF, q + f * (plan->q_target - q)));
+  }
+  plan->face_clearance_m = std::min(hull, arm);
+  const double needed =
+      params_.keep_out_m +
+      (level_ == ControlLevel::kBackOff ? kKeepOutHysteresis_m : -kKeepOutTolerance_m);
   if (plan->face_clearance_m >= needed) return;
   plan->level = ControlLevel::kBackOff;
   plan->back_off_m = params_.keep_out_m + kKeepOutHysteresis_m - plan->face_clearance_m;
-  // The arm does not swing toward the face: its slew, elevation and elbow stay where they were
-  // commanded (or are) unless the new configuration is the clearer one. The roll joint moves
-  // no joint the keep-out checks, so the jaws keep turning toward the desired orientation.
-  const ArmJoints q_held = has_last_target_ ? q_last_target_ : q;
-  if (arm_goal < params_.keep_out_m && arm_goal < ArmFaceClearance_m(arm_, *target.X_BF, q_held)) {
-    const double roll = plan->q_target[3];
-    plan->q_target = q_held;
-    plan->q_target[3] = roll;
-  }
+  // The vehicle backs off before the arm swings: the arm stays where it was commanded (or is).
+  plan->q_target = has_last_target_ ? q_last_target_ : q;
 }
 
 BodyVelocity HierarchicalController::HoldVelocity(const Pose3& X_WB) const {
@@ -208,20 +206,20 @@ ControllerOutput HierarchicalController::Step(const DesiredEePose& target, const
   if (out.station_keeping) {
     out.nu_B = HoldVelocity(X_WB);
   } else if (plan.level == ControlLevel::kBackOff) {
-    // Straight away from the face (-z_F), at the reach gain per metre of clearance missing.
+    // Straight away from the face (-z_F), keep_out_gain_1_s per metre of clearance missing.
     BodyVelocity nu = BodyVelocity::Zero();
-    nu.head<3>() = -params_.reach_gain_1_s * plan.back_off_m * target.X_BF->linear().col(2);
+    nu.head<3>() = -params_.keep_out_gain_1_s * plan.back_off_m * target.X_BF->linear().col(2);
     out.nu_B = Saturate(nu);
   } else {
     PlanVehicle(target, plan, &out);
   }
   if (target.X_BF && params_.keep_out_m > 0.0 && plan.level != ControlLevel::kBackOff) {
-    // Toward the face no faster than closes the clearance's margin over keep_out_m at the
-    // reach gain: the vehicle comes up to the keep-out without crossing it.
+    // Toward the face no faster than keep_out_gain_1_s times the clearance's margin over
+    // keep_out_m: the vehicle comes up to the keep-out without crossing it.
     const Vec3 z_F_B = target.X_BF->linear().col(2);
     const double toward_m_s = out.nu_B.head<3>().dot(z_F_B);
     const double allowed_m_s =
-        params_.reach_gain_1_s * std::max(0.0, plan.face_clearance_m - params_.keep_out_m);
+        params_.keep_out_gain_1_s * std::max(0.0, plan.face_clearance_m - params_.keep_out_m);
     if (toward_m_s > allowed_m_s) out.nu_B.head<3>() -= (toward_m_s - allowed_m_s) * z_F_B;
   }
   return out;

@@ -21,16 +21,17 @@
 //                 tracks the position by IK while the vehicle moves and turns (see below) until
 //                 the approach is within align_exit_deg.
 //   kBackOff      (with the panel face known, DesiredEePose::X_BF) the arm's configuration for
-//                 the target would bring a joint (slew link, upper arm, forearm: their ends,
-//                 less the link radius) or the hull (its capsules' end spheres) within
-//                 keep_out_m of the face, by more than 5 mm (a push, drift, the estimate): the arm holds where it is (the roll joint still turns
-//                 the jaws) while the vehicle backs away along the face's normal, until that
-//                 configuration clears the face by keep_out_m plus a hysteresis (2 cm). So the
-//                 vehicle backs off before the arm swings, and the approach never pushes the
-//                 vehicle or a link into the face. At the other levels the vehicle moves toward
-//                 the face no faster than reach_gain_1_s times the clearance's margin over
-//                 keep_out_m, so it comes up to the keep-out without crossing it. The jaws (the wrist link, past the roll joint)
-//                 are meant to reach the cross-bar in front of the face and are not checked.
+//                 the target, or the way to it from where the arm is, would bring a joint (slew link, upper arm, forearm: their ends,
+//                 less the link radius), the jaws' tips or the hull (its capsules' end
+//                 spheres) within keep_out_m of the face, by more than 5 mm (a push, drift, the
+//                 estimate): the arm holds while the vehicle backs away along the face's
+//                 normal, until that configuration clears the face by keep_out_m plus a
+//                 hysteresis (2 cm). So the vehicle backs off before the arm swings, and the
+//                 approach never pushes the vehicle or the arm into the face. At the other
+//                 levels the vehicle moves toward the face no faster than keep_out_gain_1_s
+//                 times the clearance's margin over keep_out_m, so it comes up to the keep-out
+//                 without crossing it. The cross-bar stands panel.stem_length_m (0.11 m) in
+//                 front of the face: at the grasp the jaws' tips clear it by ~0.1 m.
 // The arm takes over again only when the IK reaches with ik_enter_margin_rad to spare, and the
 // vehicle aims the target goal_margin_rad inside the limits, so levels do not chatter.
 //
@@ -89,7 +90,7 @@ struct ControllerOutput {
   int ik_limiting_joint = -1;                    // with kJointLimit (0 slew, 1 elevation, 2 elbow)
   double position_error_m = 0.0;                 // |target - E at q_target| (0 when the IK reaches)
   double approach_error_rad = 0.0;  // angle from E's approach at q_target to the desired one
-  // With a face: the least clearance to it of the arm's joints at q_target and of the hull, m
+  // With a face: the least clearance to it of the arm (at q_target and on the way) and the hull, m
   // (+inf without a face).
   double face_clearance_m = 0.0;
 };

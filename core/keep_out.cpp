@@ -34,6 +34,16 @@ double ArmFaceClearance_m(const ArmParams& arm, const Pose3& X_BF, const ArmJoin
   for (std::size_t i = 0; i < 3; ++i) {
     clearance_m = std::min(clearance_m, -(X_FA * X_AL[i + 1].translation()).z() - radius_m[i]);
   }
+  // The jaws: the outer corners of their tips, open (the widest they get).
+  const Pose3 X_FE = X_FA * X_AL[4];
+  const GripperParams& g = arm.gripper;
+  const double y_m = g.open_width_m / 2.0 + g.jaw_thickness_m, x_m = g.jaw_width_m / 2.0;
+  for (const double sx : {-1.0, 1.0}) {
+    for (const double sy : {-1.0, 1.0}) {
+      const Vec3 p_E(sx * x_m, sy * y_m, g.jaw_tip_beyond_tcp_m);
+      clearance_m = std::min(clearance_m, -(X_FE * p_E).z());
+    }
+  }
   return clearance_m;
 }
 

@@ -28,10 +28,11 @@ std::vector<BodySphere> HullEndSpheres_B(const VehicleParams& vehicle);
 /// The face frame F from the valve frame V (X_WV or X_BV): stem_length_m behind V along z_V.
 Pose3 FaceFromValve(const Pose3& X_AV, double stem_length_m);
 
-/// Least clearance to the face (X_BF: F in B) of the arm's joints at q: the ends of the slew
-/// link, upper arm and forearm (the origins of L2, L3, L4), each less the larger radius of the
-/// two links meeting there, m. The wrist link past the roll joint - the gripper, which reaches
-/// the cross-bar - is not included.
+/// Least clearance to the face (X_BF: F in B) of the arm at q, m: the ends of the slew link,
+/// upper arm and forearm (the origins of L2, L3, L4), each less the larger radius of the two
+/// links meeting there, and the outer corners of the open jaws' tips. The cross-bar the jaws
+/// grasp stands panel.stem_length_m in front of the face (0.11 m: the tips then clear it by
+/// ~0.1 m), so the keep-out holds the whole arm off the face and leaves the handle to the grasp.
 double ArmFaceClearance_m(const ArmParams& arm, const Pose3& X_BF, const ArmJoints& q);
 
 /// Least clearance of the spheres to the face, m (+inf for none).

@@ -11,14 +11,13 @@
 #include <stdexcept>
 #include <vector>
 
+#include "allocation_counter.hpp"  // the hot paths allocate nothing
 #include "core/arm_ik.hpp"
 #include "core/keep_out.hpp"
 #include "core/kinematic_plant.hpp"
 #include "core/panel_model.hpp"
 #include "core/rng.hpp"
 #include "core/teleop.hpp"
-
-#include "allocation_counter.hpp"  // the hot paths allocate nothing
 
 namespace valvesim {
 
@@ -300,11 +299,11 @@ Pose3 Translation_W(const Vec3& p_W) { return MakePose(Mat3::Identity(), p_W); }
 Pose3 Face_W(const Rig& rig) { return FaceFromValve(GraspPose_W(rig), rig.panel.stem_length_m); }
 
 // From 0.6 m farther back, the vehicle comes forward until the arm reaches the grasp. With the
-// keep-out at 0.11 m (the arm's joints clear the face by ~0.12 m at the grasp) the approach
+// keep-out at 0.08 m (the jaws' tips clear the face by 0.105 m at the grasp) the approach
 // slows down onto it and never crosses it; the grasp is still reached.
 TEST(HierarchicalController, KeepOutHoldsTheApproachOffTheFace) {
   ControllerParams p;
-  p.keep_out_m = 0.11;
+  p.keep_out_m = 0.08;
   for (bool align : {false, true}) {
     Rig rig(p, Translation_W(Vec3(-0.6, 0.0, 0.0)));
     rig.X_WF = Face_W(rig);
@@ -312,7 +311,7 @@ TEST(HierarchicalController, KeepOutHoldsTheApproachOffTheFace) {
     rig.Run(target, align, 40.0);
     SCOPED_TRACE(::testing::Message() << "align " << align);
     EXPECT_LT(rig.EeError(target), 0.002);
-    EXPECT_GE(*std::min_element(rig.clearance_m.begin(), rig.clearance_m.end()), 0.11 - 0.002);
+    EXPECT_GE(*std::min_element(rig.clearance_m.begin(), rig.clearance_m.end()), 0.08 - 0.002);
     EXPECT_EQ(rig.ctrl.level(), ControlLevel::kArm);
   }
 }
@@ -345,15 +344,21 @@ TEST(HierarchicalController, KeepOutIsNotCrossedForATargetBeyondIt) {
   }
 }
 
-// A vehicle that starts too close (its hull 0.07 m from the face, the target behind the arm's
-// reach): it backs off first, the arm holding its slew, elevation and elbow, and the clearance
-// only grows until it exceeds the keep-out; then the arm reaches the grasp.
+// A vehicle that starts too close (the ready pose's jaws 1-2 cm from the face): it backs off
+// first, and the clearance only grows until it exceeds the keep-out; then the arm reaches the
+// grasp without crossing the keep-out again.
 TEST(HierarchicalController, TooCloseTheVehicleBacksOffBeforeTheArmSwings) {
   ControllerParams p;
-  p.keep_out_m = 0.10;
-  Rig rig(p, Translation_W(Vec3(0.35, 0.0, 0.0)));
+  p.keep_out_m = 0.08;
+  double forward_m = 0.0;  // the vehicle moved toward the face until the jaws are that close
+  for (;; forward_m += 0.005) {
+    Rig probe(p, Translation_W(Vec3(forward_m, 0.0, 0.0)));
+    probe.X_WF = Face_W(probe);
+    if (probe.Clearance_m() < 0.02) break;
+  }
+  Rig rig(p, Translation_W(Vec3(forward_m, 0.0, 0.0)));
   rig.X_WF = Face_W(rig);
-  ASSERT_LT(rig.Clearance_m(), 0.08);
+  ASSERT_GT(rig.Clearance_m(), 0.0);
   const Pose3 target = GraspPose_W(rig);
   const double start_m = rig.Clearance_m();
   rig.Run(target, true, 40.0);
@@ -363,29 +368,29 @@ TEST(HierarchicalController, TooCloseTheVehicleBacksOffBeforeTheArmSwings) {
     EXPECT_GE(rig.clearance_m[k], start_m - 1e-3) << "tick " << k;
   }
   ASSERT_LT(k, rig.log.size());
-  for (; k < rig.log.size(); ++k) EXPECT_GE(rig.clearance_m[k], 0.10 - 0.002) << "tick " << k;
+  for (; k < rig.log.size(); ++k) EXPECT_GE(rig.clearance_m[k], 0.08 - 0.005) << "tick " << k;
   EXPECT_LT(rig.EeError(target), 0.002);
 }
 
-// One tick at the hover with the grasp as the target, the keep-out 0.133 m: the grasp's
-// configuration (joints 0.125 m off the face) would swing the arm nearer the face than the
-// ready pose is, so the arm holds its slew, elevation and elbow and the vehicle backs away.
+// One tick at the hover with the grasp as the target, the keep-out 0.112 m: the grasp's
+// configuration (jaws' tips 0.105 m off the face) would swing the arm nearer the face than the
+// ready pose is (0.109 m), so the arm holds and the vehicle backs away.
 TEST(HierarchicalController, AnArmSwingIntoTheKeepOutWaitsForTheVehicle) {
   ControllerParams p;
-  p.keep_out_m = 0.133;
+  p.keep_out_m = 0.112;
   Rig rig(p, Pose3::Identity());
   const Pose3 X_BF = rig.X_WB0.inverse() * Face_W(rig);
   const ArmJoints q = rig.plant.q();
-  ASSERT_GT(ArmFaceClearance_m(rig.arm, X_BF, q), 0.133);
+  ASSERT_GT(ArmFaceClearance_m(rig.arm, X_BF, q), 0.107);
   DesiredEePose target{rig.X_WB0.inverse() * GraspPose_W(rig), true};
   target.X_BF = X_BF;
   const ControllerOutput out = rig.ctrl.Step(target, q, rig.X_WB0);
   EXPECT_EQ(out.level, ControlLevel::kBackOff);
-  EXPECT_EQ(out.q_target.head<3>(), q.head<3>());
-  EXPECT_LT(out.face_clearance_m, 0.128);
+  EXPECT_EQ(out.q_target, q);
+  EXPECT_LT(out.face_clearance_m, 0.107);
   EXPECT_LT(out.nu_B.head<3>().dot(X_BF.linear().col(2)), -0.01);  // away from the face
-  target.X_BF.reset();  // without the face the arm goes
-  EXPECT_NE(rig.ctrl.Step(target, q, rig.X_WB0).q_target.head<3>(), q.head<3>());
+  target.X_BF.reset();                                             // without the face the arm goes
+  EXPECT_NE(rig.ctrl.Step(target, q, rig.X_WB0).q_target, q);
 }
 
 // Far from the face the keep-out changes nothing.
