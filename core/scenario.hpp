@@ -180,6 +180,10 @@ struct ScenarioRule {
 std::vector<ScenarioRule> CrossSectionRules(const Scenario& s);
 
 struct Scenario {
+  // "$schema": the JSON Schema the file follows, for editors; the run does not read it. The
+  // loader makes a relative reference absolute and fills in the shipped schema when absent
+  // (scenarios/scenario_io.hpp), so scenario.resolved.json names it too.
+  std::string schema;
   std::string name = "nominal";
   std::string description;
   std::uint64_t seed = 1;
@@ -206,6 +210,9 @@ struct Scenario {
 
   template <class A>
   void Serialize(A* a) {
+    a->Visit("$schema", &schema,
+             {.doc = "the JSON Schema this file follows (a URI, or a path relative to the "
+                     "file), for editors; not used by the run"});
     a->Visit("name", &name, {.doc = "scenario name"});
     a->Visit("description", &description, {.doc = "free text"});
     a->Visit("seed", &seed, {.doc = "master seed; every component derives its own stream"});

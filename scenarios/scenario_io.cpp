@@ -82,6 +82,35 @@ Json ParseJson(const std::string& text, const std::string& source) {
   return std::move(*j);
 }
 
+// Whether `ref` starts with a URI scheme ("https:", "file:"): RFC 3986's ALPHA *( ALPHA /
+// DIGIT / "+" / "-" / "." ) ":".
+bool HasUriScheme(const std::string& ref) {
+  const auto colon = ref.find(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  const auto is_alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
+  if (!is_alpha(ref[0])) return false;
+  for (std::size_t i = 1; i < colon; ++i) {
+    const char c = ref[i];
+    if (!is_alpha(c) && !(c >= '0' && c <= '9') && c != '+' && c != '-' && c != '.') return false;
+  }
+  return true;
+}
+
+// "$schema": a relative reference resolves against the file's folder (as a URI reference
+// resolves against its document), so it still names the schema from scenario.resolved.json
+// in another folder; absent, the shipped schema of the data folder. Never an error: the run
+// does not read the schema.
+void ResolveSchemaReference(std::string* schema, const fs::path& base_dir,
+                            const fs::path& data_dir) {
+  if (schema->empty()) {
+    if (!data_dir.empty()) {
+      *schema = (data_dir / "scenarios" / kScenarioSchemaFileName).lexically_normal().string();
+    }
+  } else if (!HasUriScheme(*schema) && fs::path(*schema).is_relative()) {
+    *schema = (base_dir / *schema).lexically_normal().string();
+  }
+}
+
 Scenario ReadStrict(const Json& j, const std::string& source, const fs::path& base_dir,
                     const fs::path& data_dir) {
   std::vector<LoadError> errors;
@@ -92,6 +121,7 @@ Scenario ReadStrict(const Json& j, const std::string& source, const fs::path& ba
   // field keeps its default, so the rules stay meaningful and the user sees every problem.
   PathResolver resolver(data_dir, &errors);
   s.Serialize(&resolver);
+  ResolveSchemaReference(&s.schema, base_dir, data_dir);
   if (!errors.empty()) throw ScenarioError(source, std::move(errors));
   return s;
 }

@@ -6,6 +6,8 @@
 // and ScenarioError carries all of them, each naming the file, the JSON pointer, what was
 // expected and what was found. Relative paths in a file resolve against the file's folder;
 // path fields left at their defaults resolve against the data folder (the one holding assets/).
+// "$schema" is accepted for editors: a relative reference is made absolute, an absent one
+// becomes the data folder's scenarios/valvesim.schema.json; the run never reads it.
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -50,6 +52,9 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source,
 
 /// Every field, defaults filled in, in declaration order.
 Json ScenarioToJson(const Scenario& s);
+
+/// The schema's file name in the data folder's scenarios/ (a scenario's default "$schema").
+inline constexpr const char* kScenarioSchemaFileName = "valvesim.schema.json";
 
 /// JSON Schema (draft 2020-12) of the scenario format.
 Json ScenarioJsonSchema();

@@ -215,6 +215,32 @@ TEST_F(ScenarioIoTest, ResolvedScenarioReloadsToItself) {
   EXPECT_EQ(resolved["vehicle"]["thrusters"].size(), 5u);
 }
 
+TEST_F(ScenarioIoTest, SchemaKeyIsAcceptedAndResolvedAgainstTheFilesFolder) {
+  // A relative reference names the schema beside the file, as editors read it; it stays
+  // right from the resolved scenario written elsewhere.
+  const Scenario relative = Load(R"({"$schema": "../valvesim.schema.json"})");
+  EXPECT_EQ(relative.schema,
+            (dir_.path().parent_path() / "valvesim.schema.json").lexically_normal().string());
+  // A URI is kept as it is.
+  const Scenario uri = Load(R"({"$schema": "https://json-schema.example/valvesim.json"})");
+  EXPECT_EQ(uri.schema, "https://json-schema.example/valvesim.json");
+  const Scenario file_uri = Load(R"({"$schema": "file:///opt/valvesim.schema.json"})");
+  EXPECT_EQ(file_uri.schema, "file:///opt/valvesim.schema.json");
+  // Absent: the data folder's schema.
+  const Scenario absent = Load("{}");
+  EXPECT_EQ(absent.schema, (options_.data_dir / "scenarios" / "valvesim.schema.json").string());
+  // Written out first, so that the resolved file opens with its schema too.
+  const Json resolved = ScenarioToJson(relative);
+  EXPECT_EQ(resolved.begin().key(), "$schema");
+  EXPECT_EQ(resolved["$schema"], relative.schema);
+  EXPECT_EQ(LoadScenarioJson(resolved, "resolved", dir_.path() / "elsewhere", options_).schema,
+            relative.schema);
+}
+
+TEST_F(ScenarioIoTest, SchemaKeyMustBeAString) {
+  EXPECT_THAT(ErrorOf(R"({"$schema": 3})"), HasSubstr("/$schema: expected a string, got 3"));
+}
+
 TEST_F(ScenarioIoTest, UnreadableFileIsAnError) {
   EXPECT_THROW(LoadScenarioFile(dir_.path() / "absent.json", options_), ScenarioError);
 }
