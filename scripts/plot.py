@@ -39,6 +39,15 @@ def read_csv(path):
     return columns(csv.DictReader(rows))
 
 
+# trajectory.csv's codes (sim/trajectory_columns.hpp): task_phase and control_level are indices.
+TASK_PHASES = ("wait_for_valve", "reach", "grasp", "turn", "release", "done", "failed", "retreat")
+CONTROL_LEVELS = ("arm", "vehicle_reach", "vehicle_align", "back_off")
+
+
+def phase_code(name):
+    return float(TASK_PHASES.index(name))
+
+
 def columns(reader):
     data = {}
     for row in reader:
@@ -55,7 +64,8 @@ def demo_files(run_dir):
 
 def plot_trajectory(args):
     run = read_csv(os.path.join(args.run_dir, "trajectory.csv"))
-    reach = [i for i, p in enumerate(run["task_phase"]) if p in (1.0, 2.0)]  # reach + grasp
+    reaching = (phase_code("reach"), phase_code("grasp"))
+    reach = [i for i, p in enumerate(run["task_phase"]) if p in reaching]
     if not reach:
         raise SystemExit(f"{args.run_dir}: the run never reached for the valve")
     t0 = run["t_s"][reach[0]]

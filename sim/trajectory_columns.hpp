@@ -6,9 +6,9 @@
 //   t_s, task_phase (TaskPhase code), control_level (ControlLevel code), dmp_phase_s, detected
 //   true vehicle pose and body velocity; estimated position, its std and the position NEES;
 //   estimated panel landmark; std_p_BV_m, the RMS std of the target valve relative to the
-//   vehicle (ValveEstimate::relative_position_std_m); true / desired / estimated pose of E in the target valve frame;
-//   joints and their targets; jaw gap; true and estimated valve angle; commanded body velocity;
-//   thrust of every thruster.
+//   vehicle (ValveEstimate::relative_position_std_m); true / desired / estimated pose of E in the
+//   target valve frame; joints and their targets; jaw gap; true and estimated valve angle;
+//   commanded body velocity; thrust of every thruster.
 #include <span>
 #include <string>
 #include <vector>
