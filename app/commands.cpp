@@ -15,6 +15,7 @@
 #include "app/episodes.hpp"
 #include "app/input_checks.hpp"
 #include "app/interrupt.hpp"
+#include "app/progress.hpp"
 #include "app/rendered_perception.hpp"
 #include "app/run_outputs.hpp"
 #include "app/staged_folder.hpp"
@@ -66,6 +67,8 @@ void PrintSummary(const RunSummary& s, const TimingReport& t, const fs::path& di
       << "  grasp error       " << Fixed(s.grasp_position_error_m, 1, 1000.0) << " mm, "
       << Fixed(s.grasp_orientation_error_deg, 2) << " deg\n"
       << "  valve turned      " << Fixed(s.valve_turned_deg, 1) << " deg\n"
+      << "  RMS to demos      " << Fixed(s.rms_to_demo_mean_m, 1, 1000.0) << " mm\n"
+      << "  detection rate    " << Fixed(s.detection_rate, 1, 100.0) << " % of camera frames\n"
       << "  vehicle excursion " << Fixed(s.vehicle_excursion_m, 3) << " m\n"
       << "  outputs in        " << dir.string() << "\n";
 }
@@ -122,43 +125,68 @@ Json VisionTimingJson(const RenderedPerception* perception) {
   return j;
 }
 
+// Runs the simulation to its end, with the progress line on a terminal.
+void StepToTheEnd(Simulation* sim, const Scenario& scenario, const DmpModel* model,
+                  bool show_progress, WallClock* clock) {
+  const std::int64_t report_every =
+      std::max<std::int64_t>(1, std::llround(1.0 / scenario.sim.physics_dt_s));
+  const double expected_s = ExpectedEpisodeSeconds(scenario, model);
+  const double t_loop = clock->Seconds();
+  std::size_t width = 0;
+  while (sim->Step()) {
+    ThrowIfInterrupted();
+    if (show_progress && sim->step_index() % report_every == 0) {
+      const InterventionCommand* cmd = sim->last_command();
+      const char* phase = cmd ? TaskPhaseName(cmd->phase) : model ? "start" : "passive";
+      const std::string line = ProgressLine(sim->time_s(), expected_s, scenario.sim.duration_s,
+                                            phase, clock->Seconds() - t_loop);
+      width = std::max(width, line.size());
+      std::fprintf(stderr, "\r%-*s", static_cast<int>(width), line.c_str());
+    }
+  }
+  if (show_progress) std::fprintf(stderr, "\r%*s\r", static_cast<int>(width), "");
+}
+
 }  // namespace
 
 int RunCommand(const RunOptions& options, std::ostream& out) {
   SteadyClock clock;
   const double t_start = clock.Seconds();
+  const bool passive = options.mode == RunOptions::Mode::kPassive;
+  if (passive && !options.model.empty()) {
+    throw UsageError("--model: a passive episode (--mode passive) reproduces no model");
+  }
   const fs::path file =
       options.scenario.empty() ? DataDir() / "scenarios" / "nominal.json" : options.scenario;
   Scenario scenario = LoadSimulatedScenario(file, MakeLoadOptions(options.overrides, options.seed));
   if (!options.model.empty()) scenario.dmp.model = options.model.lexically_normal().string();
   // Everything the run would fail on later is checked before any work (as validate does).
-  CheckScenarioInputs(scenario, file.string(), {.camera = RendersCamera(scenario)});
+  CheckScenarioInputs(scenario, file.string(),
+                      {.demonstrations = !passive, .camera = RendersCamera(scenario)});
   if (RendersCamera(scenario)) CheckRenderingAvailable(scenario);
   // The outputs go to a staging folder, published as a whole at the end.
   StagedFolder folder(options.out_dir, IsRunOutputName);
   const fs::path& dir = folder.path();
 
   ModelSource source;
-  std::ostream& log = std::cerr;
-  const DmpModel model = ObtainModel(scenario, log, &source);
+  std::optional<DmpModel> model;
+  if (passive) {
+    source.kind = "none";
+  } else {
+    model = ObtainModel(scenario, std::cerr, &source);
+  }
   const double t_learned = clock.Seconds();
 
   RunRecorder recorder(dir, scenario.output.trajectory_csv);
   const auto perception =
       MakePerception(scenario, dir / "frames", scenario.output.save_frames_every, &clock);
-  Simulation sim(scenario, {.mode = EpisodeSpec::Mode::kReproduce, .model = &model},
+  const EpisodeSpec episode{
+      .mode = passive ? EpisodeSpec::Mode::kPassive : EpisodeSpec::Mode::kReproduce,
+      .model = model ? &*model : nullptr};
+  Simulation sim(scenario, episode,
                  {.observer = &recorder, .clock = &clock, .perception = perception.get()});
   const double t_loop = clock.Seconds();
-  const bool show_progress = options.progress && ::isatty(STDERR_FILENO);
-  const std::int64_t report_every =
-      std::max<std::int64_t>(1, std::llround(1.0 / scenario.sim.physics_dt_s));
-  while (sim.Step()) {
-    ThrowIfInterrupted();
-    if (show_progress && sim.step_index() % report_every == 0) {
-      std::fprintf(stderr, "\r  t = %6.1f / %.1f s", sim.time_s(), scenario.sim.duration_s);
-    }
-  }
-  if (show_progress) std::fprintf(stderr, "\r%40s\r", "");
+  StepToTheEnd(&sim, scenario, episode.model, options.progress && ::isatty(STDERR_FILENO), &clock);
   const RunSummary& summary = sim.summary();
 
   TimingReport timing;
@@ -179,7 +207,7 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
 
   // Every file into the staging folder, then the folder into place in one rename.
   recorder.Commit();
-  WriteModelOutputs(dir, model, source);
+  if (model) WriteModelOutputs(dir, *model, source);
   WriteFileAtomic(dir / "scenario.resolved.json", ScenarioToJson(scenario).dump(2) + "\n");
   WriteFileAtomic(dir / "metrics.json", metrics.dump(2) + "\n");
   WriteFileAtomic(dir / "timing.json", timing_json.dump(2) + "\n");

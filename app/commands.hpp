@@ -34,19 +34,25 @@ class UsageError : public std::runtime_error {
 std::filesystem::path DataDir();
 
 struct RunOptions {
+  /// The episode: kReproduce learns (or loads) the DMP and runs the intervention; kPassive runs
+  /// no controller at all (vehicle dynamics, sensors, camera and navigation only) for
+  /// sim.duration_s, needing no demonstrations.
+  enum class Mode { kReproduce, kPassive };
+  Mode mode = Mode::kReproduce;
   std::filesystem::path scenario;  // empty: the shipped nominal scenario
   std::filesystem::path out_dir = "out/run";
   std::vector<std::string> overrides;  // --set path=value
   std::optional<std::uint64_t> seed;
-  bool progress = true;                // on stderr, only when it is a terminal
-  std::filesystem::path model;         // a saved model to reproduce (sets dmp.model)
+  bool progress = true;         // on stderr, only when it is a terminal
+  std::filesystem::path model;  // a saved model to reproduce (sets dmp.model)
 };
 
 /// Learns (from the scenario's demonstration files, or from demonstrations the pilot records
 /// now) or loads the model of dmp.model (options.model), checks it, reproduces, and writes the
-/// outputs in options.out_dir. Reproducing a saved model gives the same bytes as learning it
-/// again from the same demonstrations and scenario (but for scenario.resolved.json, which
-/// names the model, and timing.json).
+/// outputs in options.out_dir. In Mode::kPassive there is no model (options.model is then a
+/// UsageError) and the outputs are the same but model.json and demos/. Reproducing a saved model
+/// gives the same bytes as learning it again from the same demonstrations and scenario (but for
+/// scenario.resolved.json, which names the model, and timing.json).
 int RunCommand(const RunOptions& options, std::ostream& out);
 
 struct DemosOptions {

@@ -4,6 +4,7 @@
 // genuine bug), 128 + N stopped by signal N with nothing published (app/interrupt.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <map>
 
 #include "app/commands.hpp"
 #include "app/detect_command.hpp"
@@ -34,6 +35,13 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("!--no-progress", run.progress, "No progress line on stderr");
   run_cmd->add_option("--model", run.model,
                       "Reproduce this saved model (valvesim learn) instead of learning");
+  run_cmd
+      ->add_option("--mode", run.mode,
+                   "reproduce: learn (or load) the DMP and run the intervention; passive: no "
+                   "controller, the vehicle's dynamics, sensors and navigation only")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, RunOptions::Mode>{
+          {"reproduce", RunOptions::Mode::kReproduce}, {"passive", RunOptions::Mode::kPassive}}))
+      ->default_str("reproduce");
 
   DemosOptions demos;
   auto* demos_cmd = app.add_subcommand("demos", "Record demonstrations with the simulated pilot");

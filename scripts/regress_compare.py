@@ -4,8 +4,9 @@ What a suite run is reduced to (an "entry" of the baseline), per scenario:
   success, outcome              the task's verdict
   grasp_position_error_m, grasp_orientation_error_deg, valve_turned_deg, time_to_grasp_s,
   rms_to_demo_mean_m            from metrics.json (null where they do not apply)
-  sim_time_s, vehicle_excursion_m
-                                reported, not gated (they follow from the gated ones)
+  sim_time_s, vehicle_excursion_m, detection_rate
+                                reported, not gated (they follow from the gated ones; the
+                                README's worked example quotes them)
   trajectory                    the true end-effector E in the valve frame V (trajectory.csv's
                                 x/y/z_VE_V_m), every TRAJECTORY_EVERY-th log row, rounded to
                                 0.1 mm
@@ -14,7 +15,7 @@ import math
 
 TRAJECTORY_EVERY = 10  # log rows are 10 Hz: the baseline keeps 1 Hz
 TRAJECTORY_COLUMNS = ("x_VE_V_m", "y_VE_V_m", "z_VE_V_m")
-REPORTED = ("sim_time_s", "vehicle_excursion_m")
+REPORTED = ("sim_time_s", "vehicle_excursion_m", "detection_rate")
 
 # Per metric: (tolerance, direction, why). Direction "lower" means a larger value is worse
 # (only an increase beyond the tolerance is a regression; a decrease beyond it is reported as

@@ -30,6 +30,10 @@ def summary_patterns(e):
          rf"\g<1>{fixed(e['grasp_position_error_m'], 1, 1000.0)}\g<2>"
          rf"{fixed(e['grasp_orientation_error_deg'], 2)}\g<3>"),
         (r"(  valve turned +)[\d.-]+( deg)", rf"\g<1>{fixed(e['valve_turned_deg'], 1)}\g<2>"),
+        (r"(  RMS to demos +)[\d.-]+( mm)",
+         rf"\g<1>{fixed(e['rms_to_demo_mean_m'], 1, 1000.0)}\g<2>"),
+        (r"(  detection rate +)[\d.-]+( %)",
+         rf"\g<1>{fixed(e.get('detection_rate'), 1, 100.0)}\g<2>"),
         (r"(  vehicle excursion )[\d.-]+( m)", rf"\g<1>{fixed(e['vehicle_excursion_m'], 3)}\g<2>"),
         (r"(grasps valve 1 )\d+( s in \()[\d.]+( mm and )[\d.]+( deg from the ideal grasp)",
          rf"\g<1>{fixed(e['time_to_grasp_s'], 0)}\g<2>"

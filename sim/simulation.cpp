@@ -268,6 +268,8 @@ bool Simulation::Step() {
   if (!finished_) {
     if (!world_.vehicle().X_WB.translation().allFinite()) {
       Finish(false, "numerical_failure", "the vehicle state became non-finite");
+    } else if (step_ >= end_step_ && episode_.mode == EpisodeSpec::Mode::kPassive) {
+      Finish(true, "passive", "a passive episode (no controller) ran for sim.duration_s");
     } else if (step_ >= end_step_) {
       Finish(false, "timeout", "the run reached sim.duration_s before the task was done");
     }

@@ -14,7 +14,9 @@
 //
 // An episode is one of: kReproduce (the learned DMP drives the reach, then grasp and turn),
 // kDemonstrate (the seeded pilot teleoperates to the grasp; the recording is the
-// demonstration), kPassive (no autonomy: physics, sensors and navigation only).
+// demonstration), kPassive (no autonomy: physics, sensors and navigation only; it ends at
+// sim.duration_s with the outcome "passive", a success, unless a collision or a numerical
+// failure ends it first).
 #include <array>
 #include <cstdint>
 #include <memory>

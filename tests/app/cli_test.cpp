@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <sstream>
 
 #include "test_support.hpp"
 
@@ -149,6 +150,54 @@ TEST(Cli, SchemaPrintsAJsonSchema) {
   const Result r = Cli("schema");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("\"$schema\": \"https://json-schema.org/draft/2020-12/schema\""));
+}
+
+// A passive episode: no controller, no model, no demonstrations; it runs its duration.
+TEST(Cli, RunModePassiveRunsTheVehicleAloneForItsDuration) {
+  TempDir dir;
+  const auto scenario =
+      dir.Write("drift.json", R"({"sim": {"duration_s": 2.0}, "camera": {"mode": "model"}})");
+  const auto out = dir / "out";
+  const Result r =
+      Cli("run " + scenario.string() + " --mode passive --no-progress -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("valvesim: SUCCESS (passive: a passive episode"));
+  EXPECT_THAT(r.output, HasSubstr("  RMS to demos      - mm\n"));
+  EXPECT_THAT(r.output, HasSubstr("  detection rate    "));
+  EXPECT_FALSE(std::filesystem::exists(out / "model.json"));
+  const std::string metrics = testing::ReadFile(out / "metrics.json");
+  EXPECT_THAT(metrics, HasSubstr("\"outcome\": \"passive\""));
+  EXPECT_THAT(metrics, HasSubstr("\"demonstration_source\": \"none\""));
+  // No controller ticked: the phase column is NaN on every row.
+  const std::string csv = testing::ReadFile(out / "trajectory.csv");
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  ASSERT_EQ(line.rfind("t_s,task_phase,control_level,", 0), 0u) << line;
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_NE(line.find(",nan,nan,"), std::string::npos) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 20);  // 10 Hz over 2 s
+  // The resolved scenario names the shipped schema, so editors validate it.
+  const std::string resolved = testing::ReadFile(out / "scenario.resolved.json");
+  EXPECT_EQ(resolved.find("{\n  \"$schema\": \""), 0u) << resolved.substr(0, 200);
+  EXPECT_THAT(resolved, HasSubstr("valvesim.schema.json\""));
+}
+
+TEST(Cli, RunModeIsCheckedBeforeAnyWork) {
+  TempDir dir;
+  Result r = Cli("run --mode drift -o " + (dir / "a").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--mode"));
+  r = Cli("run --mode passive --model " + (dir / "m.json").string() + " -o " +
+          (dir / "b").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output,
+              HasSubstr("--model: a passive episode (--mode passive) reproduces no model"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "a"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "b"));
 }
 
 // A full disk (here a file size limit, which fails the writes the same way) is the machine's

@@ -14,6 +14,7 @@ def entry(**kw):
     e = {"success": True, "outcome": "turned", "grasp_position_error_m": 0.0013,
          "grasp_orientation_error_deg": 0.3, "valve_turned_deg": 86.3, "time_to_grasp_s": 50.85,
          "rms_to_demo_mean_m": 0.012, "sim_time_s": 57.05, "vehicle_excursion_m": 0.38,
+         "detection_rate": 0.99,
          "trajectory": {"t_s": [0.0, 1.0, 2.0], "p_VE_V_m": [[0.1, 0.0, -0.3],
                                                           [0.05, 0.0, -0.2], [0.0, 0.0, 0.0]]}}
     e.update(kw)
@@ -50,9 +51,10 @@ class CompareTest(unittest.TestCase):
         self.assertEqual(rows[0].verdict, "NO BASELINE")
 
     def test_reported_metrics_never_fail(self):
-        rows = rc.compare("s", entry(), entry(sim_time_s=70.0, vehicle_excursion_m=2.0))
+        rows = rc.compare("s", entry(), entry(sim_time_s=70.0, vehicle_excursion_m=2.0,
+                                              detection_rate=0.5))
         info = [r for r in rows if r.metric in rc.REPORTED]
-        self.assertEqual([r.verdict for r in info], ["info", "info"])
+        self.assertEqual([r.verdict for r in info], ["info", "info", "info"])
         self.assertFalse(any(r.failed for r in info))
 
     def test_trajectory_distance_is_the_rms_at_common_times(self):

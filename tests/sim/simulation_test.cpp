@@ -65,8 +65,8 @@ TEST(Simulation, APassiveEpisodeEndsAtItsDurationWithNavigationMetrics) {
   const Scenario s = ShortScenario();
   Simulation sim(s, EpisodeSpec{}, {});
   const RunSummary& summary = sim.Run();
-  EXPECT_EQ(summary.outcome, "timeout");
-  EXPECT_FALSE(summary.success);
+  EXPECT_EQ(summary.outcome, "passive");
+  EXPECT_TRUE(summary.success);
   EXPECT_DOUBLE_EQ(summary.sim_time_s, 0.5);
   EXPECT_EQ(summary.physics_steps, 500);
   EXPECT_EQ(summary.camera_frames, 5);
