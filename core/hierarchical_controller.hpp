@@ -54,6 +54,7 @@
 #include "core/arm_ik.hpp"
 #include "core/arm_kinematics.hpp"
 #include "core/controller_model.hpp"
+#include "core/end_effector_controller.hpp"
 #include "core/frames.hpp"
 #include "core/keep_out.hpp"
 
@@ -94,7 +95,8 @@ struct ControllerOutput {
   double face_clearance_m = 0.0;
 };
 
-class HierarchicalController {
+// valvesim's EndEffectorController (core/end_effector_controller.hpp).
+class HierarchicalController final : public EndEffectorController {
  public:
   /// Throws std::invalid_argument for a non-planar arm (see ArmIk) or inconsistent params
   /// (align_exit_deg > align_enter_deg, ik_enter_margin_rad > goal_margin_rad). hull_B: the
@@ -104,14 +106,15 @@ class HierarchicalController {
 
   /// Starts at the arm level, holding the vehicle at X_WB (estimate, W). Called by the
   /// constructor with the identity; call it once the vehicle pose is known.
-  void Reset(const Pose3& X_WB);
+  void Reset(const Pose3& X_WB) override;
 
   /// One control tick. target: desired E pose in B; q: measured joints (rad); X_WB: vehicle
   /// pose estimate in W (for station keeping only).
-  ControllerOutput Step(const DesiredEePose& target, const ArmJoints& q, const Pose3& X_WB);
+  ControllerOutput Step(const DesiredEePose& target, const ArmJoints& q,
+                        const Pose3& X_WB) override;
 
   ControlLevel level() const { return level_; }
-  std::int64_t ik_fallbacks() const { return ik_fallbacks_; }
+  std::int64_t ik_fallbacks() const override { return ik_fallbacks_; }
   std::int64_t level_switches() const { return level_switches_; }
   const Pose3& X_WB_hold() const { return X_WB_hold_; }
   const ArmIk& ik() const { return ik_; }

@@ -66,25 +66,28 @@ Vec6 Vec6FromPose(const Pose3& X_VE, const Vec3& rpy_reference_rad) {
   return x;
 }
 
-Intervention::Intervention(const Scenario& scenario, Mode mode)
+Intervention::Intervention(const Scenario& scenario, Mode mode, EndEffectorController* controller)
     : scenario_(scenario),
       mode_(mode),
       task_(scenario.task),
       arm_(scenario.arm),
       controller_(scenario.arm, scenario.controller, HullEndSpheres_B(scenario.vehicle)),
+      ee_controller_(controller ? controller : &controller_),
       station_keeping_(scenario.vehicle_control.station_keeping),
       retries_left_(scenario.task.grasp_retries) {
   cmd_.q_target = ArmJoints(arm_.slew.initial_rad, arm_.elevation.initial_rad,
                             arm_.elbow.initial_rad, arm_.roll.initial_rad);
 }
 
-Intervention::Intervention(const Scenario& scenario, const DmpModel& model)
-    : Intervention(scenario, Mode::kReproduce) {
+Intervention::Intervention(const Scenario& scenario, const DmpModel& model,
+                           EndEffectorController* controller)
+    : Intervention(scenario, Mode::kReproduce, controller) {
   dmp_.emplace(model);
 }
 
-Intervention::Intervention(const Scenario& scenario, int demo_index)
-    : Intervention(scenario, Mode::kDemonstrate) {
+Intervention::Intervention(const Scenario& scenario, int demo_index,
+                           EndEffectorController* controller)
+    : Intervention(scenario, Mode::kDemonstrate, controller) {
   pilot_.emplace(scenario.pilot, scenario.seed, demo_index);
   const std::size_t ticks =
       static_cast<std::size_t>(std::ceil(scenario.sim.duration_s * scenario.sim.control_rate_hz)) +
@@ -164,7 +167,7 @@ void Intervention::StepController(const InterventionInputs& in, DesiredEePose ta
   if (X_WV_last_) {
     target.X_BF = FaceFromValve(in.X_WB.inverse() * *X_WV_last_, scenario_.panel.stem_length_m);
   }
-  cmd_.controller = controller_.Step(target, in.q, in.X_WB);
+  cmd_.controller = ee_controller_->Step(target, in.q, in.X_WB);
   cmd_.has_controller = true;
   cmd_.q_target = cmd_.controller.q_target;
   cmd_.nu_B = cmd_.controller.nu_B;
@@ -182,7 +185,7 @@ void Intervention::WaitForValve(const InterventionInputs& in) {
                                         std::atan2(to_panel_W.y(), to_panel_W.x()));
     return;
   }
-  controller_.Reset(in.X_WB);
+  ee_controller_->Reset(in.X_WB);
   if (mode_ == Mode::kReproduce) {
     dmp_->Reset(Vec6FromPose(cmd_.X_VE, dmp_->model().start.tail<3>()));
   } else {
@@ -354,7 +357,7 @@ void Intervention::Retreat(const InterventionInputs& in) {
   const bool away =
       (cmd_.X_VE.translation() - X_VE_standoff.translation()).norm() < kRetreatReached_m;
   if (!open || !(away || in.t_s - phase_start_s_ > kRetreatTimeout_s)) return;
-  controller_.Reset(in.X_WB);
+  ee_controller_->Reset(in.X_WB);
   dmp_->Reset(Vec6FromPose(cmd_.X_VE, dmp_->model().start.tail<3>()));
   played_out_s_ = -1.0;
   Enter(TaskPhase::kReach, in.t_s);

@@ -37,6 +37,7 @@
 
 #include "core/demonstration.hpp"
 #include "core/dmp.hpp"
+#include "core/end_effector_controller.hpp"
 #include "core/hierarchical_controller.hpp"
 #include "core/pilot.hpp"
 #include "core/scenario.hpp"
@@ -101,10 +102,16 @@ class Intervention {
   enum class Mode { kReproduce, kDemonstrate };
 
   /// Reproduction of `model` (must outlive nothing: it is copied). Throws std::invalid_argument
-  /// for an unusable model.
-  Intervention(const Scenario& scenario, const DmpModel& model);
+  /// for an unusable model. `controller`, when given, takes the hierarchical controller's place
+  /// (core/end_effector_controller.hpp) and must outlive the Intervention.
+  Intervention(const Scenario& scenario, const DmpModel& model,
+               EndEffectorController* controller = nullptr);
   /// Demonstration `demo_index` by the seeded pilot; records X_VE at every reach tick.
-  Intervention(const Scenario& scenario, int demo_index);
+  Intervention(const Scenario& scenario, int demo_index,
+               EndEffectorController* controller = nullptr);
+  // It points into itself (the controller in use may be its own).
+  Intervention(const Intervention&) = delete;
+  Intervention& operator=(const Intervention&) = delete;
 
   /// One control tick of length dt_s > 0.
   const InterventionCommand& Tick(const InterventionInputs& in, double dt_s);
@@ -118,12 +125,14 @@ class Intervention {
   /// Time the gripper reported the valve grasped, if it did.
   const std::optional<double>& grasp_time_s() const { return grasp_time_s_; }
   const HierarchicalController& controller() const { return controller_; }
+  /// The controller in use: the one given to the constructor, else controller().
+  const EndEffectorController& end_effector_controller() const { return *ee_controller_; }
   /// Pilot mode: the demonstration recorded so far (estimated X_VE during the reach).
   const Demonstration& recording() const { return recording_; }
   const std::optional<DmpReproducer>& reproducer() const { return dmp_; }
 
  private:
-  Intervention(const Scenario& scenario, Mode mode);
+  Intervention(const Scenario& scenario, Mode mode, EndEffectorController* controller);
   void Enter(TaskPhase phase, double t_s);
   void Fail(std::string outcome, std::string reason, double t_s);
   void WaitForValve(const InterventionInputs& in);
@@ -150,6 +159,7 @@ class Intervention {
   TaskParams task_;
   ArmParams arm_;
   HierarchicalController controller_;
+  EndEffectorController* ee_controller_;  // the one in use: given, or &controller_
   StationKeepingController station_keeping_;
   std::optional<DmpReproducer> dmp_;
   std::optional<Pilot> pilot_;

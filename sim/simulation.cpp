@@ -31,9 +31,9 @@ std::unique_ptr<Intervention> MakeIntervention(const Scenario& s, const EpisodeS
       return nullptr;
     case EpisodeSpec::Mode::kReproduce:
       if (!e.model) throw std::invalid_argument("a reproduction episode needs a DMP model");
-      return std::make_unique<Intervention>(s, *e.model);
+      return std::make_unique<Intervention>(s, *e.model, e.controller);
     case EpisodeSpec::Mode::kDemonstrate:
-      return std::make_unique<Intervention>(s, e.demo_index);
+      return std::make_unique<Intervention>(s, e.demo_index, e.controller);
   }
   return nullptr;
 }
@@ -345,7 +345,7 @@ void Simulation::FillFinalMetrics() {
   }
   summary_.valve_turned_deg = ValveTurnedSinceGraspDeg();
   if (!intervention_) return;
-  summary_.ik_fallbacks = intervention_->controller().ik_fallbacks();
+  summary_.ik_fallbacks = intervention_->end_effector_controller().ik_fallbacks();
   if (intervention_->grasp_time_s()) {
     summary_.time_to_grasp_s = *intervention_->grasp_time_s();
     const GraspCheck& check = world_.gripper().last_check;

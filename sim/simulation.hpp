@@ -44,6 +44,10 @@ struct EpisodeSpec {
   Mode mode = Mode::kPassive;
   const DmpModel* model = nullptr;  // kReproduce: must outlive the Simulation's constructor
   int demo_index = 0;               // kDemonstrate: which demonstration (its pilot stream)
+  // kReproduce, kDemonstrate: a controller of one's own in place of the hierarchical one
+  // (core/end_effector_controller.hpp); null: the hierarchical controller. Must outlive the
+  // Simulation.
+  EndEffectorController* controller = nullptr;
 };
 
 struct SimulationHooks {
