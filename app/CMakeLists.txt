@@ -4,7 +4,12 @@ list(REMOVE_ITEM VALVESIM_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(valvesim_app STATIC ${VALVESIM_APP_SOURCES})
 target_link_libraries(valvesim_app PUBLIC valvesim_core valvesim_scenarios valvesim_sim
                       valvesim_vision nlohmann_json::nlohmann_json CLI11::CLI11)
+# The data folder of an installed valvesim, relative to its executable's folder (app/commands.hpp,
+# DataDir).
+file(RELATIVE_PATH VALVESIM_DATA_DIR_FROM_BINDIR "${CMAKE_INSTALL_FULL_BINDIR}"
+     "${CMAKE_INSTALL_FULL_DATADIR}/valvesim")
 target_compile_definitions(valvesim_app PUBLIC VALVESIM_VERSION="${PROJECT_VERSION}"
-                           VALVESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                           VALVESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           VALVESIM_DATA_DIR_FROM_BINDIR="${VALVESIM_DATA_DIR_FROM_BINDIR}")
 add_executable(valvesim main.cpp)
 target_link_libraries(valvesim PRIVATE valvesim_app)

@@ -94,7 +94,18 @@ std::uint64_t ParseSeed(const std::string& text, const std::string& option) {
 
 fs::path DataDir() {
   if (const char* env = std::getenv("VALVESIM_DATA_DIR"); env && *env) return fs::path(env);
-  return fs::path(VALVESIM_SOURCE_DIR);
+  // Installed (cmake --install): the data beside the executable, <prefix>/share/valvesim for
+  // <prefix>/bin/valvesim, recognised by its schema.
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed =
+        (exe.parent_path() / VALVESIM_DATA_DIR_FROM_BINDIR).lexically_normal();
+    if (fs::is_regular_file(installed / "scenarios" / kScenarioSchemaFileName, ec)) {
+      return installed;
+    }
+  }
+  return fs::path(VALVESIM_SOURCE_DIR);  // the build tree: the sources' own data
 }
 
 namespace {

@@ -30,7 +30,9 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Where shipped assets and scenarios live: $VALVESIM_DATA_DIR, else the source tree.
+/// Where shipped assets and scenarios live: $VALVESIM_DATA_DIR; else, for an installed valvesim,
+/// <prefix>/share/valvesim beside <prefix>/bin (found from the running executable, when it holds
+/// scenarios/valvesim.schema.json); else the source tree the build came from.
 std::filesystem::path DataDir();
 
 struct RunOptions {

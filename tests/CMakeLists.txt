@@ -114,3 +114,10 @@ add_test(NAME scripts.regress
                  $<TARGET_FILE:valvesim>)
 set_tests_properties(scripts.regress_gate_model scripts.regress_gate_render scripts.regress
                      PROPERTIES LABELS scripts PROCESSORS 2 TIMEOUT 600)
+
+# The installed package: cmake --install into a temporary prefix, the installed executable's
+# own data, and a consumer project with its own controller (CMake package and pkg-config).
+add_test(NAME install.consumer_project
+         COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer/install_test.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.consumer_project PROPERTIES LABELS install PROCESSORS 2 TIMEOUT 600)
