@@ -12,79 +12,17 @@
 #include <vector>
 
 #include "allocation_counter.hpp"  // the hot paths allocate nothing
+#include "controller_rig.hpp"
 #include "core/arm_ik.hpp"
-#include "core/keep_out.hpp"
-#include "core/kinematic_plant.hpp"
-#include "core/panel_model.hpp"
 #include "core/rng.hpp"
 #include "core/teleop.hpp"
 
 namespace valvesim {
-
-void PrintTo(ControlLevel level, std::ostream* os) { *os << ControlLevelName(level); }
-
 namespace {
 
-constexpr double kDt = 0.05;  // 20 Hz control
-
-// Controller + kinematic plant in closed loop; the plant's true state stands in for the
-// navigation estimate. The target is held in W, as the loop holds the DMP's or the pilot's.
-struct Rig {
-  ArmParams arm;
-  ControllerParams params;
-  PanelParams panel;
-  Pose3 X_WB0 = NominalHoverX_WB(arm, panel, 1);
-  std::vector<BodySphere> hull = HullEndSpheres_B(VehicleParams{});
-  KinematicPlant plant{arm, KinematicPlantParams{}, X_WB0, InitialJoints(arm)};
-  HierarchicalController ctrl{arm, params, hull};
-  std::optional<Pose3> X_WF;  // the panel face, when the controller is given it
-  std::vector<ControllerOutput> log;
-  std::vector<Pose3> vehicle;
-  std::vector<Vec3> ee_W;
-  std::vector<double> clearance_m;  // true, of the arm's joints and the hull (with X_WF)
-
-  Rig() : Rig(ControllerParams{}, Pose3::Identity()) {}
-  // The vehicle starts at X_WB0 moved by X_offset (in W), the controller with params.
-  Rig(const ControllerParams& p, const Pose3& X_offset)
-      : params(p), X_WB0(X_offset * NominalHoverX_WB(arm, panel, 1)) {
-    ctrl.Reset(X_WB0);
-    log.reserve(4000);
-    vehicle.reserve(4000);
-    ee_W.reserve(4000);
-    clearance_m.reserve(4000);
-  }
-  double Clearance_m() const {
-    const Pose3 X_BF = plant.X_WB().inverse() * *X_WF;
-    return std::min(ArmFaceClearance_m(arm, X_BF, plant.q()), HullFaceClearance_m(hull, X_BF));
-  }
-  ControllerOutput Tick(const Pose3& X_WE_target, bool align) {
-    DesiredEePose target{plant.X_WB().inverse() * X_WE_target, align};
-    if (X_WF) target.X_BF = plant.X_WB().inverse() * *X_WF;
-    const ControllerOutput out = ctrl.Step(target, plant.q(), plant.X_WB());
-    plant.Step(kDt, out.q_target, out.nu_B);
-    log.push_back(out);
-    vehicle.push_back(plant.X_WB());
-    ee_W.push_back(plant.X_WE().translation());
-    if (X_WF) clearance_m.push_back(Clearance_m());
-    return out;
-  }
-  void Run(const Pose3& X_WE_target, bool align, double seconds) {
-    for (int k = 0; k < static_cast<int>(seconds / kDt); ++k) Tick(X_WE_target, align);
-  }
-  double EeError(const Pose3& X_WE_target) const {
-    return (plant.X_WE().translation() - X_WE_target.translation()).norm();
-  }
-  int Switches() const {
-    int n = 0;
-    for (const auto& o : log) n += o.switched ? 1 : 0;
-    return n;
-  }
-};
-
-// The nominal grasp pose of valve 1 in W (E at the valve, R_VE = I).
-Pose3 GraspPose_W(const Rig& rig, double valve_angle = 0.0) {
-  return rig.panel.X_WP() * rig.panel.X_PV(1, valve_angle);
-}
+using controller_test::GraspPose_W;
+using controller_test::kDt;
+using controller_test::Rig;
 
 TEST(HierarchicalController, ReachableTargetsAreReachedByTheArmAlone) {
   Rng rng(31, "controller/reachable");
@@ -289,123 +227,6 @@ TEST(HierarchicalController, StepDoesNotAllocate) {
   g_count_allocations = false;
   EXPECT_EQ(g_allocations, 0);
   EXPECT_EQ(out.level, ControlLevel::kVehicleReach);
-}
-
-// --- Keep-out --------------------------------------------------------------------------------
-
-Pose3 Translation_W(const Vec3& p_W) { return MakePose(Mat3::Identity(), p_W); }
-
-// The face of the panel in W (the grasp pose's valve frame moved back by the stem).
-Pose3 Face_W(const Rig& rig) { return FaceFromValve(GraspPose_W(rig), rig.panel.stem_length_m); }
-
-// From 0.6 m farther back, the vehicle comes forward until the arm reaches the grasp. With the
-// keep-out at 0.08 m (the jaws' tips clear the face by 0.105 m at the grasp) the approach
-// slows down onto it and never crosses it; the grasp is still reached.
-TEST(HierarchicalController, KeepOutHoldsTheApproachOffTheFace) {
-  ControllerParams p;
-  p.keep_out_m = 0.08;
-  for (bool align : {false, true}) {
-    Rig rig(p, Translation_W(Vec3(-0.6, 0.0, 0.0)));
-    rig.X_WF = Face_W(rig);
-    const Pose3 target = GraspPose_W(rig);
-    rig.Run(target, align, 40.0);
-    SCOPED_TRACE(::testing::Message() << "align " << align);
-    EXPECT_LT(rig.EeError(target), 0.002);
-    EXPECT_GE(*std::min_element(rig.clearance_m.begin(), rig.clearance_m.end()), 0.08 - 0.002);
-    EXPECT_EQ(rig.ctrl.level(), ControlLevel::kArm);
-  }
-}
-
-// A target that needs the arm nearer the face than the keep-out (0.15 m, the grasp needs
-// ~0.12 m): the approach stops at the keep-out, short of the target, and stays there.
-TEST(HierarchicalController, KeepOutIsNotCrossedForATargetBeyondIt) {
-  for (double keep_out_m : {0.0, 0.15}) {
-    ControllerParams p;
-    p.keep_out_m = keep_out_m;
-    Rig rig(p, Translation_W(Vec3(-0.6, 0.0, 0.0)));
-    rig.X_WF = Face_W(rig);
-    const Pose3 target = GraspPose_W(rig);
-    rig.Run(target, true, 40.0);
-    SCOPED_TRACE(::testing::Message() << "keep_out_m " << keep_out_m);
-    const double least_m = *std::min_element(rig.clearance_m.begin(), rig.clearance_m.end());
-    if (keep_out_m > 0.0) {
-      EXPECT_GE(least_m, keep_out_m - 0.005);  // backing off starts 5 mm inside
-      EXPECT_GT(rig.EeError(target), 0.01);
-      // Settled, not cycling between backing off and reaching.
-      int switches_late = 0;
-      for (std::size_t k = rig.log.size() / 2; k < rig.log.size(); ++k) {
-        switches_late += rig.log[k].switched ? 1 : 0;
-      }
-      EXPECT_LE(switches_late, 1);
-    } else {  // the same run without the keep-out comes closer: the check above can fail
-      EXPECT_LT(least_m, 0.15 - 0.02);
-      EXPECT_LT(rig.EeError(target), 0.002);
-    }
-  }
-}
-
-// A vehicle that starts too close (the ready pose's jaws 1-2 cm from the face): it backs off
-// first, and the clearance only grows until it exceeds the keep-out; then the arm reaches the
-// grasp without crossing the keep-out again.
-TEST(HierarchicalController, TooCloseTheVehicleBacksOffBeforeTheArmSwings) {
-  ControllerParams p;
-  p.keep_out_m = 0.08;
-  double forward_m = 0.0;  // the vehicle moved toward the face until the jaws are that close
-  for (;; forward_m += 0.005) {
-    Rig probe(p, Translation_W(Vec3(forward_m, 0.0, 0.0)));
-    probe.X_WF = Face_W(probe);
-    if (probe.Clearance_m() < 0.02) break;
-  }
-  Rig rig(p, Translation_W(Vec3(forward_m, 0.0, 0.0)));
-  rig.X_WF = Face_W(rig);
-  ASSERT_GT(rig.Clearance_m(), 0.0);
-  const Pose3 target = GraspPose_W(rig);
-  const double start_m = rig.Clearance_m();
-  rig.Run(target, true, 40.0);
-  ASSERT_EQ(rig.log.front().level, ControlLevel::kBackOff);
-  std::size_t k = 0;
-  for (; k < rig.log.size() && rig.log[k].level == ControlLevel::kBackOff; ++k) {
-    EXPECT_GE(rig.clearance_m[k], start_m - 1e-3) << "tick " << k;
-  }
-  ASSERT_LT(k, rig.log.size());
-  for (; k < rig.log.size(); ++k) EXPECT_GE(rig.clearance_m[k], 0.08 - 0.005) << "tick " << k;
-  EXPECT_LT(rig.EeError(target), 0.002);
-}
-
-// One tick at the hover with the grasp as the target, the keep-out 0.112 m: the grasp's
-// configuration (jaws' tips 0.105 m off the face) would swing the arm nearer the face than the
-// ready pose is (0.109 m), so the arm holds and the vehicle backs away.
-TEST(HierarchicalController, AnArmSwingIntoTheKeepOutWaitsForTheVehicle) {
-  ControllerParams p;
-  p.keep_out_m = 0.112;
-  Rig rig(p, Pose3::Identity());
-  const Pose3 X_BF = rig.X_WB0.inverse() * Face_W(rig);
-  const ArmJoints q = rig.plant.q();
-  ASSERT_GT(ArmFaceClearance_m(rig.arm, X_BF, q), 0.107);
-  DesiredEePose target{rig.X_WB0.inverse() * GraspPose_W(rig), true};
-  target.X_BF = X_BF;
-  const ControllerOutput out = rig.ctrl.Step(target, q, rig.X_WB0);
-  EXPECT_EQ(out.level, ControlLevel::kBackOff);
-  EXPECT_EQ(out.q_target, q);
-  EXPECT_LT(out.face_clearance_m, 0.107);
-  EXPECT_LT(out.nu_B.head<3>().dot(X_BF.linear().col(2)), -0.01);  // away from the face
-  target.X_BF.reset();                                             // without the face the arm goes
-  EXPECT_NE(rig.ctrl.Step(target, q, rig.X_WB0).q_target, q);
-}
-
-// Far from the face the keep-out changes nothing.
-TEST(HierarchicalController, KeepOutFarFromTheFaceChangesNothing) {
-  Rig with, without;
-  with.X_WF = Face_W(with);
-  Pose3 target = GraspPose_W(with);
-  target.translation() += Vec3(-0.1, 0.1, -0.05);
-  with.Run(target, true, 10.0);
-  without.Run(target, true, 10.0);
-  ASSERT_EQ(with.log.size(), without.log.size());
-  for (std::size_t k = 0; k < with.log.size(); ++k) {
-    ASSERT_EQ(with.log[k].q_target, without.log[k].q_target);
-    ASSERT_EQ(with.log[k].nu_B, without.log[k].nu_B);
-  }
 }
 
 TEST(HierarchicalController, InconsistentHysteresisIsRejected) {
