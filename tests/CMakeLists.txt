@@ -57,6 +57,13 @@ add_test(NAME scenarios.shipped_scenarios_match_schema
                  ${PROJECT_SOURCE_DIR}/scenarios/valvesim.schema.json ${VALVESIM_SHIPPED_SCENARIOS})
 set_tests_properties(scenarios.shipped_scenarios_match_schema PROPERTIES LABELS scenarios)
 
+# The include layering (docs/architecture.md, "Layers"): core/ only Eigen and std, sim/ never
+# vision/, only app/ includes CLI11.
+add_test(NAME layering.includes
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/layering_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering.includes PROPERTIES LABELS scripts)
+
 # The sweep and gate scripts (scripts/sweep*.py, scripts/regress*.py), without the executable.
 foreach(_name sweep_spec sweep_stats sweep_runner regress_compare plot_sweep)
   add_test(NAME scripts.${_name}
