@@ -6,3 +6,6 @@ foreach(_src IN LISTS _benches)
   target_link_libraries(${_name} PRIVATE valvesim_app benchmark::benchmark)
   target_compile_definitions(${_name} PRIVATE VALVESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The floors (scripts/bench.sh) call Bullet and OpenGL themselves.
+target_link_libraries(floor_bullet_bench PRIVATE PkgConfig::BULLET)
+target_link_libraries(floor_render_bench PRIVATE PkgConfig::OSMESA)
