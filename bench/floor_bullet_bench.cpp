@@ -2,9 +2,11 @@
 // loop's physics can be judged against it on any machine (scripts/bench.sh prints the ratio).
 // A double-precision btMultiBody floating base with the Girona500's mass and inertia (rigid +
 // added, as valvesim integrates it) and the 4-link arm of the same masses, inertias and link
-// lengths, one collision capsule per body, the arm held by its 4 joint motors (position servos
-// with the scenario's gains and torque limits) and a static panel box where the scenario puts
-// it, out of reach. The same world type, solver iterations and residual threshold as the loop;
+// lengths, one collision capsule per body, the arm driven by its 4 joint motors (position
+// servos with the scenario's gains and torque limits) along a slow sine about its initial
+// pose, so that the solver has coupled rows to iterate on as in the loop (an arm at rest with
+// no load converges in one iteration), and a static panel box where the scenario puts it, out
+// of reach. The same world type, solver iterations and residual threshold as the loop;
 // no hydrodynamics, no joint limits, no valves, no contacts. Plain Bullet: nothing of sim/.
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
@@ -19,6 +21,8 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -51,7 +55,17 @@ class Floor {
     world_.removeCollisionObject(&panel_);
     world_.removeMultiBody(mb_.get());
   }
-  void Step() { world_.stepSimulation(dt_s_, /*maxSubSteps=*/0, dt_s_); }
+  void Step() {
+    // Each joint +-0.2 rad about its initial angle, periods 6-9 s (0.21 rad/s at most).
+    const double t_s = static_cast<double>(step_++) * dt_s_;
+    for (int i = 0; i < 4; ++i) {
+      const double w_rad_s = 2.0 * kPi / (6.0 + i);
+      const auto k = static_cast<std::size_t>(i);
+      motors_[k]->setPositionTarget(q0_[i] + 0.2 * std::sin(w_rad_s * t_s), gain_dt_[k]);
+      motors_[k]->setVelocityTarget(0.2 * w_rad_s * std::cos(w_rad_s * t_s), 1.0);
+    }
+    world_.stepSimulation(dt_s_, /*maxSubSteps=*/0, dt_s_);
+  }
 
  private:
   void BuildVehicle(const Scenario& s) {
@@ -78,8 +92,8 @@ class Floor {
     mb_->setAngularDamping(0.0);
     mb_->setHasSelfCollision(false);
     mb_->setUseGyroTerm(true);
-    const ArmJoints q0 = InitialJoints(arm);
-    for (int i = 0; i < 4; ++i) mb_->setJointPos(i, q0[i]);
+    q0_ = InitialJoints(arm);
+    for (int i = 0; i < 4; ++i) mb_->setJointPos(i, q0_[i]);
     world_.addMultiBody(mb_.get());
     AddCollider(
         -1, std::make_unique<btCapsuleShapeX>(
@@ -91,7 +105,8 @@ class Floor {
           std::make_unique<btMultiBodyJointMotor>(mb_.get(), i, 0.0, j.max_torque_Nm * dt_s_);
       motor->setErp(1.0);
       motor->setRhsClamp(j.max_speed_rad_s);
-      motor->setPositionTarget(q0[i], j.position_gain_1_s * dt_s_);
+      gain_dt_[static_cast<std::size_t>(i)] = j.position_gain_1_s * dt_s_;
+      motor->setPositionTarget(q0_[i], gain_dt_[static_cast<std::size_t>(i)]);
       motor->setVelocityTarget(0.0, 1.0);
       world_.addMultiBodyConstraint(motor.get());
       motors_.push_back(std::move(motor));
@@ -134,6 +149,9 @@ class Floor {
   }
 
   double dt_s_;
+  std::int64_t step_ = 0;
+  ArmJoints q0_ = ArmJoints::Zero();
+  std::array<double, 4> gain_dt_{};
   btDefaultCollisionConfiguration config_;
   btCollisionDispatcher dispatcher_{&config_};
   btDbvtBroadphase broadphase_;
