@@ -24,7 +24,8 @@ void AddCheck(const GraspCheck& c, Event* e) {
 
 }  // namespace
 
-Gripper::Gripper(const Scenario& s, BulletWorld* bw, VehicleMultibody* vehicle, PanelMultibody* panel)
+Gripper::Gripper(const Scenario& s, BulletWorld* bw, VehicleMultibody* vehicle,
+                 PanelMultibody* panel)
     : bw_(bw),
       vehicle_(vehicle),
       panel_(panel),
@@ -49,7 +50,8 @@ Pose3 Gripper::X_WE() const {
 
 GraspCheck Gripper::Check() const {
   std::vector<Pose3> poses(static_cast<std::size_t>(panel_->num_valves()));
-  for (int k = 0; k < panel_->num_valves(); ++k) poses[static_cast<std::size_t>(k)] = panel_->X_WV(k);
+  for (int k = 0; k < panel_->num_valves(); ++k)
+    poses[static_cast<std::size_t>(k)] = panel_->X_WV(k);
   return EvaluateGrasp(X_WE(), poses, position_tolerance_m_, angle_tolerance_deg_);
 }
 
@@ -75,8 +77,10 @@ void Gripper::Step(double t_s, std::vector<Event>* events) {
     const double gap = status_.gap_m - rate * dt_s_;
     if (!checked_this_close_ && gap <= bar_diameter_m_) {
       checked_this_close_ = true;
-      for (int k = 0; k < panel_->num_valves(); ++k) valve_poses_[static_cast<std::size_t>(k)] = panel_->X_WV(k);
-      status_.last_check = EvaluateGrasp(X_WE(), valve_poses_, position_tolerance_m_, angle_tolerance_deg_);
+      for (int k = 0; k < panel_->num_valves(); ++k)
+        valve_poses_[static_cast<std::size_t>(k)] = panel_->X_WV(k);
+      status_.last_check =
+          EvaluateGrasp(X_WE(), valve_poses_, position_tolerance_m_, angle_tolerance_deg_);
       status_.has_check = true;
       if (status_.last_check.ok) {
         SetGap(bar_diameter_m_);
@@ -118,11 +122,12 @@ void Gripper::Attach(double t_s, std::vector<Event>* events) {
   const btVector3 pivot_in_wrist = ToBt(Vec3(tool_offset_L3_ - com_L3_));
   const btVector3 pivot_in_valve = ToBt(Vec3(X_WV.inverse() * p_WE));
   const Mat3 R_VL3 = X_WV.linear().transpose() * X_WL3.linear();
-  grasp_ = std::make_unique<btMultiBodyFixedConstraint>(
-      vehicle_->body(), 3, panel_->body(), k, pivot_in_wrist, pivot_in_valve,
-      btMatrix3x3::getIdentity(), ToBt(R_VL3));
+  grasp_ = std::make_unique<btMultiBodyFixedConstraint>(vehicle_->body(), 3, panel_->body(), k,
+                                                        pivot_in_wrist, pivot_in_valve,
+                                                        btMatrix3x3::getIdentity(), ToBt(R_VL3));
   grasp_->setMaxAppliedImpulse(params_.hold_force_N * dt_s_);
   bw_->world.addMultiBodyConstraint(grasp_.get());
+  panel_->SetHeld(k, true);
   status_.phase = GripperPhase::kGrasped;
   status_.grasped_valve = k;
   Event e{t_s, "grasp", {}};
@@ -135,8 +140,10 @@ void Gripper::Detach(double t_s, std::vector<Event>* events) {
   const int k = status_.grasped_valve;
   bw_->world.removeMultiBodyConstraint(grasp_.get());
   grasp_.reset();
+  panel_->SetHeld(k, false);
   status_.grasped_valve = -1;
-  events->push_back({t_s, "release",
+  events->push_back({t_s,
+                     "release",
                      {{"valve", static_cast<std::int64_t>(k)},
                       {"valve_angle_deg", RadToDeg(panel_->angle_rad(k))}}});
 }

@@ -15,6 +15,23 @@ constexpr double kStopMaxTorque_Nm = 1000.0;
 
 }  // namespace
 
+bool ValveFriction::Idle() const {
+  if (held || m_bodyA->getJointVel(m_linkA) != 0.0) return false;
+  for (int i = 0; i < dispatcher_->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = dispatcher_->getManifoldByIndexInternal(i);
+    if ((m->getBody0() == valve_ || m->getBody1() == valve_) && m->getNumContacts() > 0) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void ValveFriction::createConstraintRows(btMultiBodyConstraintArray& rows,
+                                         btMultiBodyJacobianData& data,
+                                         const btContactSolverInfo& info) {
+  if (!Idle()) btMultiBodyJointMotor::createConstraintRows(rows, data, info);
+}
+
 PanelMultibody::PanelMultibody(const Scenario& s, BulletWorld* bw)
     : bw_(bw), valves_(s.panel.valves), pending_torque_(s.panel.valves.size(), 0.0) {
   const PanelParams& p = s.panel;
@@ -36,11 +53,15 @@ PanelMultibody::PanelMultibody(const Scenario& s, BulletWorld* bw)
   mb_->setLinearDamping(0.0);
   mb_->setAngularDamping(0.0);
   mb_->setHasSelfCollision(false);
-  for (int k = 0; k < n; ++k) mb_->setJointPos(k, DegToRad(valves_[static_cast<std::size_t>(k)].initial_angle_deg));
+  for (int k = 0; k < n; ++k)
+    mb_->setJointPos(k, DegToRad(valves_[static_cast<std::size_t>(k)].initial_angle_deg));
   bw_->world.addMultiBody(mb_.get());
+  BuildColliders(s);
   for (int k = 0; k < n; ++k) {
     const ValveParams& v = valves_[static_cast<std::size_t>(k)];
-    auto motor = std::make_unique<btMultiBodyJointMotor>(mb_.get(), k, 0.0, v.breakaway_torque_Nm * dt);
+    auto motor = std::make_unique<ValveFriction>(
+        mb_.get(), k, v.breakaway_torque_Nm * dt,
+        valve_colliders_[static_cast<std::size_t>(k)].get(), &bw_->dispatcher);
     motor->setVelocityTarget(0.0, 1.0);
     motor->setPositionTarget(0.0, 0.0);
     bw_->world.addMultiBodyConstraint(motor.get());
@@ -53,7 +74,6 @@ PanelMultibody::PanelMultibody(const Scenario& s, BulletWorld* bw)
       stops_.push_back(std::move(stop));
     }
   }
-  BuildColliders(s);
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_v;
   mb_->forwardKinematics(scratch_q, scratch_v);
@@ -75,7 +95,8 @@ btCollisionShape* PanelMultibody::Keep(std::unique_ptr<btCollisionShape> shape) 
 
 void PanelMultibody::BuildColliders(const Scenario& s) {
   const PanelParams& p = s.panel;
-  auto* box = Keep(std::make_unique<btBoxShape>(btVector3(p.width_m / 2, p.height_m / 2, p.depth_m / 2)));
+  auto* box =
+      Keep(std::make_unique<btBoxShape>(btVector3(p.width_m / 2, p.height_m / 2, p.depth_m / 2)));
   box->setMargin(kShapeMargin_m);
   panel_collider_ = std::make_unique<PartCollider>(mb_.get(), -1, kPanelPart);
   panel_collider_->setCollisionShape(box);
@@ -94,7 +115,8 @@ void PanelMultibody::BuildColliders(const Scenario& s) {
   stem->setMargin(kShapeMargin_m);
   auto* handle = static_cast<btCompoundShape*>(Keep(std::make_unique<btCompoundShape>()));
   handle->addChildShape(btTransform::getIdentity(), bar);
-  handle->addChildShape(btTransform(btMatrix3x3::getIdentity(), btVector3(0, 0, p.stem_length_m / 2)), stem);
+  handle->addChildShape(
+      btTransform(btMatrix3x3::getIdentity(), btVector3(0, 0, p.stem_length_m / 2)), stem);
   for (int k = 0; k < num_valves(); ++k) {
     auto col = std::make_unique<PartCollider>(mb_.get(), k, kPanelPart + 1 + k);
     col->setCollisionShape(handle);

@@ -12,7 +12,8 @@
 // bounded by breakaway_torque_Nm * dt: below that torque the valve does not move, above it the
 // same torque opposes the motion (Coulomb). The viscous part, -viscous * rate, is applied
 // explicitly (ValidateScenario keeps viscous * dt / inertia <= 0.5). End stops are joint
-// limit constraints.
+// limit constraints. A valve at rest that nothing touches or holds gives its friction row no
+// work (its impulse would be exactly zero), so the row is left out of that step's solve.
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 
@@ -23,6 +24,27 @@
 #include "sim/bullet_world.hpp"
 
 namespace valvesim {
+
+/// The breakaway friction of one valve: a velocity motor with target 0 that creates its row
+/// only when the valve can move this step. Idle: its rate after the step's external torques is
+/// exactly zero, no contact manifold with the valve has a point, and no grasp holds it; the row
+/// would then have a zero right-hand side and no coupling, so dropping it changes no result.
+class ValveFriction final : public btMultiBodyJointMotor {
+ public:
+  ValveFriction(btMultiBody* body, int link, double max_impulse_Ns,
+                const btCollisionObject* valve_collider, btDispatcher* dispatcher)
+      : btMultiBodyJointMotor(body, link, 0.0, max_impulse_Ns),
+        valve_(valve_collider),
+        dispatcher_(dispatcher) {}
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override;
+  bool held = false;  // a grasp constraint holds this valve
+
+ private:
+  bool Idle() const;
+  const btCollisionObject* valve_;
+  btDispatcher* dispatcher_;
+};
 
 class PanelMultibody {
  public:
@@ -45,6 +67,8 @@ class PanelMultibody {
   }
   /// Applies the viscous friction and the pending torques for the coming step.
   void ApplyLoads();
+  /// Whether a grasp constraint holds valve k (its friction row is then always solved).
+  void SetHeld(int k, bool held) { friction_[static_cast<std::size_t>(k)]->held = held; }
 
  private:
   void BuildColliders(const Scenario& s);
@@ -56,7 +80,7 @@ class PanelMultibody {
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::unique_ptr<PartCollider> panel_collider_;
   std::vector<std::unique_ptr<PartCollider>> valve_colliders_;
-  std::vector<std::unique_ptr<btMultiBodyJointMotor>> friction_;
+  std::vector<std::unique_ptr<ValveFriction>> friction_;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> stops_;
   std::vector<double> pending_torque_;
 };
