@@ -135,8 +135,10 @@ def report(rounds, sweeps):
     k = "nominal/rendered/vision/"
     text = ", ".join(f"{s} {med(rounds, k + s + '_ms'):.2f}" for s in VISION_STAGES)
     print(f"nominal, rendered, ms per camera frame: {text}")
+    if sweeps:
+        print()
     for jobs, rates in sweeps.items():
-        print(f"\nsweep {os.path.basename(SWEEP)} (detection model), {jobs} job(s): "
+        print(f"sweep {os.path.basename(SWEEP)} (detection model), {jobs} job(s): "
               f"{statistics.median(rates):.1f} episodes per minute")
 
 
