@@ -6,9 +6,10 @@ measured side by side in one run, so the ratios hold on any machine.
 
 Every round runs, one after the other (single-threaded: OpenCV and llvmpipe are pinned to one
 thread): the Bullet floor (bench/floor_bullet_bench: a bare floating multibody with the arm,
-stepped at 1 kHz), the render floor (bench/floor_render_bench: one textured quad over the
-camera's frame), and the nominal and perturbed scenarios rendered, with the detection model and
-physics only (passive, camera off). Ratios are taken within a round and the median of the rounds
+stepped at 1 kHz), physics_bench's steps with the valve grasped and turning and with the jaws
+against a wall-sized panel, the render floor (bench/floor_render_bench: one textured quad over
+the camera's frame), and the nominal and perturbed scenarios rendered, with the detection model
+and physics only (passive, camera off). Ratios are taken within a round and the median of the rounds
 is printed. Then the sweep sweeps/push_strength.json (12 episodes, detection model) runs with 1
 and 2 jobs, N times each. Costs are wall time, from each run's timing.json (stage timers) and
 Google Benchmark's real time. Exit 0, or 2 when a program fails.
@@ -29,6 +30,8 @@ PERCEPTIONS = (("rendered", ["--set", "camera/mode=render"]),
                ("model", ["--set", "camera/mode=model"]),
                ("physics", ["--mode", "passive", "--set", "camera/mode=off"]))
 SCENARIOS = ("nominal", "perturbed")
+# physics_bench's situations with contact rows, at the default 30 iterations.
+CONTACT_CASES = ("GraspedTurning", "InContact")
 SWEEP = os.path.join(ROOT, "sweeps", "push_strength.json")
 
 
@@ -36,7 +39,8 @@ def run(cmd, **kw):
     p = subprocess.run(cmd, capture_output=True, text=True, **kw)
     if p.returncode not in (0, 1):  # valvesim: 1 is a task failure, still timed
         sys.stderr.write(p.stdout + p.stderr)
-        raise SystemExit(f"bench: {' '.join(cmd)} exited {p.returncode}")
+        print(f"bench: {' '.join(cmd)} exited {p.returncode}", file=sys.stderr)
+        sys.exit(2)
     return p.stdout
 
 
@@ -65,6 +69,9 @@ def round_figures(build, out):
     """One round: the floors and every scenario x perception, and the ratios within it."""
     f = {"bullet_step_s": floor(build, "floor_bullet_bench", "BM_BulletFloorStep/30/"),
          "render_frame_s": floor(build, "floor_render_bench", "BM_RenderFloorFrame")}
+    for case in CONTACT_CASES:
+        f[f"{case}_step_s"] = floor(build, "physics_bench", f"BM_Step{case}/30$")
+        f[f"{case}_ratio"] = f[f"{case}_step_s"] / f["bullet_step_s"]
     for scenario in SCENARIOS:
         for perception, args in PERCEPTIONS:
             key = f"{scenario}/{perception}"
@@ -126,6 +133,11 @@ def report(rounds, sweeps):
                   f"| {1e6 * med(rounds, k + '/physics_step_s'):.1f} "
                   f"| {med(rounds, k + '/ratio_physics'):.2f} | {loop} | {render} "
                   f"| {rounds[0][k + '/outcome']} |")
+    for case in CONTACT_CASES:
+        print(f"\nphysics_bench {case} (30 iterations): "
+              f"{1e6 * med(rounds, case + '_step_s'):.1f} us per step, "
+              f"{med(rounds, case + '_ratio'):.2f} x Bullet floor", end="")
+    print()
     for perception in ("model", "rendered"):
         k = f"nominal/{perception}"
         stages = sorted(key.split("/")[-1] for key in rounds[0] if key.startswith(k + "/stage/"))
