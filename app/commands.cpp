@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/atomic_file.hpp"
+#include "app/camera_outputs.hpp"
 #include "app/episodes.hpp"
 #include "app/input_checks.hpp"
 #include "app/interrupt.hpp"
@@ -136,19 +137,22 @@ Json VisionTimingJson(const RenderedPerception* perception) {
   return j;
 }
 
-// Runs the simulation to its end, with the progress line on a terminal.
+// Runs the simulation to its end, with the progress line on a terminal; the camera's frames to
+// `camera_outputs` (when there is a rendered camera).
 void StepToTheEnd(Simulation* sim, const Scenario& scenario, const DmpModel* model,
-                  bool show_progress, WallClock* clock) {
+                  RenderedPerception* camera, CameraOutputs* camera_outputs, bool show_progress,
+                  WallClock* clock) {
   const std::int64_t report_every =
       std::max<std::int64_t>(1, std::llround(1.0 / scenario.sim.physics_dt_s));
   const double expected_s = ExpectedEpisodeSeconds(scenario, model);
   const double t_loop = clock->Seconds();
   std::size_t width = 0;
-  while (sim->Step()) {
+  for (bool more = true; more;) {
+    more = sim->Step();
+    const char* phase = PhaseLabel(sim->last_command(), model == nullptr);
+    if (camera) camera_outputs->AfterStep(camera, sim->time_s(), phase);
     ThrowIfInterrupted();
-    if (show_progress && sim->step_index() % report_every == 0) {
-      const InterventionCommand* cmd = sim->last_command();
-      const char* phase = cmd ? TaskPhaseName(cmd->phase) : model ? "start" : "passive";
+    if (more && show_progress && sim->step_index() % report_every == 0) {
       const std::string line = ProgressLine(sim->time_s(), expected_s, scenario.sim.duration_s,
                                             phase, clock->Seconds() - t_loop);
       width = std::max(width, line.size());
@@ -189,15 +193,18 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   const double t_learned = clock.Seconds();
 
   RunRecorder recorder(dir, scenario.output.trajectory_csv);
-  const auto perception =
-      MakePerception(scenario, dir / "frames", scenario.output.save_frames_every, &clock);
+  const auto perception = MakePerception(scenario, &clock);
+  auto* camera = dynamic_cast<RenderedPerception*>(perception.get());
+  CameraOutputs camera_outputs(scenario, dir);
+  camera_outputs.MeasureWith(&clock);
   const EpisodeSpec episode{
       .mode = passive ? EpisodeSpec::Mode::kPassive : EpisodeSpec::Mode::kReproduce,
       .model = model ? &*model : nullptr};
   Simulation sim(scenario, episode,
                  {.observer = &recorder, .clock = &clock, .perception = perception.get()});
   const double t_loop = clock.Seconds();
-  StepToTheEnd(&sim, scenario, episode.model, options.progress && ::isatty(STDERR_FILENO), &clock);
+  StepToTheEnd(&sim, scenario, episode.model, camera, &camera_outputs,
+               options.progress && ::isatty(STDERR_FILENO), &clock);
   const RunSummary& summary = sim.summary();
 
   TimingReport timing;
@@ -213,11 +220,12 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   metrics["demonstrations"] = source.demonstrations;
   metrics["demonstration_source"] = source.kind;
   Json timing_json = TimingToJson(timing);
-  timing_json["vision_stages"] =
-      VisionTimingJson(dynamic_cast<const RenderedPerception*>(perception.get()));
+  timing_json["vision_stages"] = VisionTimingJson(camera);
+  if (camera_outputs.active()) timing_json["camera_outputs_s"] = camera_outputs.seconds();
 
   // Every file into the staging folder, then the folder into place in one rename.
   recorder.Commit();
+  camera_outputs.Commit();
   if (model) WriteModelOutputs(dir, *model, source);
   WriteFileAtomic(dir / "scenario.resolved.json", ScenarioToJson(scenario).dump(2) + "\n");
   WriteFileAtomic(dir / "metrics.json", metrics.dump(2) + "\n");

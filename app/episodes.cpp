@@ -31,11 +31,9 @@ std::uint64_t DemoSeed(std::uint64_t seed, int k) {
   return Rng(seed, "demonstration/" + std::to_string(k)).NextU64();
 }
 
-std::unique_ptr<Perception> MakePerception(const Scenario& scenario,
-                                           const std::filesystem::path& frames_dir, int save_every,
-                                           WallClock* clock) {
+std::unique_ptr<Perception> MakePerception(const Scenario& scenario, WallClock* clock) {
   if (scenario.camera.mode != "render") return nullptr;
-  auto perception = std::make_unique<RenderedPerception>(scenario, frames_dir, save_every);
+  auto perception = std::make_unique<RenderedPerception>(scenario);
   if (clock) perception->MeasureWith(clock);
   return perception;
 }
@@ -48,7 +46,7 @@ std::vector<DemoRecord> RecordDemonstrations(const Scenario& scenario, int count
     demo.seed = DemoSeed(scenario.seed, k);
     demo.perturbations.clear();  // the pilot demonstrates in calm water
     demo.sim.duration_s = std::max(scenario.sim.duration_s, scenario.pilot.timeout_s + 5.0);
-    const auto perception = MakePerception(demo, {}, 0, nullptr);
+    const auto perception = MakePerception(demo, nullptr);
     std::unique_ptr<RunRecorder> trace;
     if (!trace_dir.empty()) {
       char name[32];

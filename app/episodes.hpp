@@ -33,10 +33,8 @@ std::uint64_t DemoSeed(std::uint64_t seed, int k);
 
 /// The perception camera.mode asks for: the rendered pipeline for "render", null otherwise
 /// (the simulation then builds the noise model for "model", or has no camera for "off").
-/// Frames are saved in frames_dir every save_every frames (0: never).
-std::unique_ptr<Perception> MakePerception(const Scenario& scenario,
-                                           const std::filesystem::path& frames_dir, int save_every,
-                                           WallClock* clock);
+/// A clock, when given, measures the vision's stages.
+std::unique_ptr<Perception> MakePerception(const Scenario& scenario, WallClock* clock);
 
 struct DemoRecord {
   Demonstration demonstration;  // the recorded X_VE (estimated) during the pilot's reach

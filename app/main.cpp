@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--at", render_opts.at_s, "Simulated time of the frame, s")
       ->capture_default_str();
   render_cmd->add_option("--set", render_opts.overrides, "Override a field as in run");
-  render_cmd->add_flag("--annotate", render_opts.annotate, "Draw the detection on the frame");
+  render_cmd->add_flag("--annotate", render_opts.annotate,
+                       "Draw the detection, the simulated time and the task phase on the frame");
 
   DetectOptions detect_opts;
   auto* detect_cmd = AddDetectSubcommand(&app, &detect_opts);

@@ -1,8 +1,8 @@
 #pragma once
 // The rendered camera as the loop's perception: OSMesa frame -> blur/noise -> ORB + Hough
-// (vision/camera_pipeline.hpp). Optionally saves every N-th frame, with the detection drawn
-// on it, as PNG in a folder (output.save_frames_every).
-#include <filesystem>
+// (vision/camera_pipeline.hpp). The run's saved frames and video are made from frame() and
+// detection() (app/camera_outputs.hpp).
+#include <cstdint>
 #include <memory>
 
 #include "sim/perception.hpp"
@@ -14,8 +14,7 @@ namespace valvesim {
 class RenderedPerception final : public Perception {
  public:
   /// Throws std::runtime_error if the template cannot be read or no GL context can be made.
-  /// frames_dir: where to save frames (created when needed); save_every 0 saves none.
-  RenderedPerception(const Scenario& scenario, std::filesystem::path frames_dir, int save_every);
+  explicit RenderedPerception(const Scenario& scenario);
 
   bool Observe(const SceneState& scene, const std::optional<Pose3>& prior_X_CP,
                PanelDetection* out) override;
@@ -33,10 +32,7 @@ class RenderedPerception final : public Perception {
   std::int64_t frames() const { return frame_index_; }
 
  private:
-  const Scenario& scenario_;
   CameraPipeline pipeline_;
-  std::filesystem::path frames_dir_;
-  int save_every_;
   std::int64_t frame_index_ = 0;
   std::optional<PanelDetection> detection_;
 };

@@ -77,7 +77,7 @@ int ExchangeOrRename(const fs::path& from, const fs::path& to, bool* exchanged) 
 
 bool IsRunOutputName(const std::string& name) {
   for (const char* n : {"metrics.json", "scenario.resolved.json", "trajectory.csv", "events.jsonl",
-                        "timing.json", "model.json", "demos", "frames"}) {
+                        "timing.json", "model.json", "demos", "frames", "camera.avi"}) {
     if (name == n) return true;
   }
   return false;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/atomic_file.hpp"
+#include "app/camera_outputs.hpp"
 #include "app/commands.hpp"
 #include "app/episodes.hpp"
 #include "app/image_outputs.hpp"
@@ -67,12 +68,20 @@ int RenderCommand(const RenderOptions& options, std::ostream& out) {
   ModelSource source;
   const DmpModel model = ObtainModel(scenario, std::cerr, &source);
   std::unique_ptr<RenderedPerception> camera;
-  if (scenario.camera.mode == "render")
-    camera = std::make_unique<RenderedPerception>(scenario, fs::path{}, 0);
+  if (scenario.camera.mode == "render") camera = std::make_unique<RenderedPerception>(scenario);
   Simulation sim(scenario, {.mode = EpisodeSpec::Mode::kReproduce, .model = &model},
                  {.perception = camera.get()});
-  while (sim.time_s() + 0.5 * scenario.sim.physics_dt_s < options.at_s && sim.Step()) {
+  // The time and phase stamped on the last frame, as `run` stamps it (app/camera_outputs.hpp).
+  double frame_t_s = 0.0;
+  const char* frame_phase = PhaseLabel(nullptr, false);
+  for (std::int64_t frames = 0;
+       sim.time_s() + 0.5 * scenario.sim.physics_dt_s < options.at_s && sim.Step();) {
     ThrowIfInterrupted();
+    if (camera && camera->frames() != frames) {
+      frames = camera->frames();
+      frame_t_s = sim.time_s();
+      frame_phase = PhaseLabel(sim.last_command(), false);
+    }
   }
   cv::Mat frame;
   std::optional<PanelDetection> d;
@@ -83,9 +92,10 @@ int RenderCommand(const RenderOptions& options, std::ostream& out) {
     CameraPipeline pipeline(scenario);
     d = pipeline.Process(sim.scene_state(), std::nullopt);
     frame = pipeline.frame().clone();
+    frame_t_s = sim.time_s();
   }
   WritePng(options.out_file,
-           options.annotate ? DrawDetection(frame, d, scenario.camera, scenario.panel) : frame);
+           options.annotate ? AnnotateFrame(frame, d, scenario, frame_t_s, frame_phase) : frame);
   out << "wrote " << options.out_file.string() << " (t = " << sim.time_s() << " s, " << frame.cols
       << "x" << frame.rows << " px)\n";
   return kExitSuccess;

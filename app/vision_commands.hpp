@@ -27,13 +27,13 @@ struct RenderOptions {
   std::filesystem::path out_file = "frame.png";
   double at_s = 0.0;                   // simulated time of the frame
   std::vector<std::string> overrides;  // --set path=value
-  bool annotate = false;               // run the detector and draw its result on the frame
+  bool annotate = false;  // draw the detection, the simulated time and the task phase on it
 };
 /// Plays the episode `valvesim run` would (same model, perception, seed) up to `at_s` and
-/// writes the camera's last frame there (with the scenario's image noise and blur; with the
-/// detection of that moment drawn if annotate) as PNG: the frame `run` saves for that camera
-/// tick. Before the first tick, or with camera.mode other than "render", the scene at `at_s`
-/// rendered afresh.
+/// writes the camera's last frame there (with the scenario's image noise and blur; if annotate,
+/// with the detection of that moment, the frame's time and the task phase drawn) as PNG: the
+/// frame `run` saves for that camera tick. Before the first tick, or with camera.mode other than
+/// "render", the scene at `at_s` rendered afresh.
 int RenderCommand(const RenderOptions& options, std::ostream& out);
 
 }  // namespace valvesim

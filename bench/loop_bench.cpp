@@ -37,7 +37,7 @@ void RunEpisodes(benchmark::State& state, const std::string& camera_mode, Episod
   const DmpModel model = BenchModel(s);
   double sim_s = 0.0;
   for (auto _ : state) {
-    const auto perception = MakePerception(s, {}, 0, nullptr);
+    const auto perception = MakePerception(s, nullptr);
     Simulation sim(s, {.mode = mode, .model = &model}, {.perception = perception.get()});
     sim_s += sim.Run().sim_time_s;
   }

@@ -15,6 +15,8 @@ namespace {
 constexpr double kMaxRenderedPixels = 1e6 * 640.0 * 480.0;
 // ... and 10,000 saved PNG frames (about 0.5 kB to 1 MB each at 640 x 480).
 constexpr double kMaxSavedFrames = 1e4;
+// ... and videos of 18,000 frames (30 min at 10 Hz; ~90 kB a 640 x 480 MJPEG frame: 1.7 GB).
+constexpr double kMaxVideoFrames = 18000.0;
 
 class Rules {
  public:
@@ -49,6 +51,12 @@ void SensorAndCameraRules(const Scenario& s, Rules* r) {
          "output/save_frames_every",
          "at most 10000 saved frames (sim.duration_s * camera.rate_hz / save_frames_every)",
          [&] { return FormatNumber(frames / every) + " frames"; });
+  r->Add(!s.output.video || s.camera.mode == "render", "output/video",
+         "camera.mode \"render\" (the video is of the rendered camera)",
+         [&] { return "camera.mode \"" + s.camera.mode + "\""; });
+  r->Add(!s.output.video || frames <= kMaxVideoFrames, "output/video",
+         "at most 18000 video frames (sim.duration_s * camera.rate_hz)",
+         [&] { return FormatNumber(frames) + " frames"; });
   r->Add(s.camera.mode != "model" || s.sensors.detection_model.max_range_m > s.camera.near_m,
          "sensors/detection_model/max_range_m",
          "max_range_m > camera.near_m (or the model never sees the panel)", [&] {

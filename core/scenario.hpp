@@ -154,13 +154,19 @@ struct TaskParams {
 struct OutputParams {
   bool trajectory_csv = true;
   int save_frames_every = 0;  // write every N-th camera frame as PNG (0 = never)
+  bool video = false;         // write camera.avi: every rendered camera frame (MJPEG)
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("trajectory_csv", &trajectory_csv, {.doc = "write trajectory.csv"});
     a->Visit("save_frames_every", &save_frames_every,
-             {.doc = "save every N-th camera frame as PNG with the detection drawn (0: none)",
+             {.doc = "save every N-th camera frame as PNG with the detection, the simulated time "
+                     "and the task phase drawn (0: none)",
               .min = 0});
+    a->Visit("video", &video,
+             {.doc = "write camera.avi: every rendered camera frame (MJPEG at camera.rate_hz) "
+                     "with the detection, the simulated time and the task phase drawn; needs "
+                     "camera.mode \"render\""});
   }
 };
 

@@ -85,4 +85,19 @@ cv::Mat DrawDetection(const cv::Mat& frame, const std::optional<PanelDetection>&
   return Draw(frame, detection, camera, face_size_m, nullptr);
 }
 
+void DrawTimeAndPhase(cv::Mat* image, double t_s, std::string_view phase) {
+  char text[96];
+  std::snprintf(text, sizeof text, "t = %.3f s  %.*s", t_s, static_cast<int>(phase.size()),
+                phase.data());
+  constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+  constexpr double kScale = 0.5;
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(text, kFont, kScale, 1, &baseline);
+  const cv::Point origin(8, image->rows - 8 - baseline);
+  const cv::Rect band(0, origin.y - size.height - 6, size.width + 16, size.height + baseline + 14);
+  cv::Mat roi = (*image)(band & cv::Rect(0, 0, image->cols, image->rows));
+  roi.convertTo(roi, -1, 0.35);  // darkened, not hidden: the scene stays visible under the text
+  cv::putText(*image, text, origin, kFont, kScale, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+}
+
 }  // namespace valvesim

@@ -25,7 +25,7 @@ TEST(RenderedPerception, AFrameWithoutThePanelSaysWhichCheckFailed) {
   LoadOptions load;
   load.data_dir = testing::SourceDir();
   const Scenario s = LoadScenarioJson(Json::object(), "defaults", testing::SourceDir(), load);
-  RenderedPerception camera(s, {}, 0);
+  RenderedPerception camera(s);
   SceneState scene;
   // Facing away from the panel, at the seabed's depth range: open water.
   scene.X_WB = MakePose(RotationFromRpy(0.0, 0.0, kPi), s.panel.position_W_m - Vec3(1.5, 0, 0));
