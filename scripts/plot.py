@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """Plots of valvesim results (matplotlib, headless).
 
-  plot.py trajectory RUN_DIR [-o FILE]
-      The end-effector in the valve frame during the run (solid) with the demonstrations it
-      learned from (dashed), as in the paper's Figs. 9-12 and 14: the 3-D path, and x, y, z,
-      roll, pitch, yaw against time. Demonstrations come from the run's resolved scenario
+  plot.py trajectory RUN_DIR [-o FILE] [--describe JSON]
+      The end effector E in the valve frame V, as in the paper's Figs. 9-14: a 2 x 3 grid of
+      x, y, z (m) and roll, pitch, yaw (deg) against time (s), with the demonstrations it
+      learned from (grey, started with the reach), the DMP's desired pose (dashed) and the
+      reproduction (blue) from the reach to the run's end, and the pushes, the grasp, the
+      turn and the release (events.jsonl) as vertical lines; sized for a two-column paper
+      page (7.16 in wide, 8 pt fonts). Demonstrations come from the run's resolved scenario
       (demonstrations.files) or, when the pilot recorded them, RUN_DIR/demos/.
   plot.py rollout ROLLOUT_CSV --model MODEL_JSON [--demos CSV...] [-o FILE]
       An offline reproduction (valvesim rollout) against the demonstrations its model learned
@@ -62,38 +65,101 @@ def demo_files(run_dir):
     return files or sorted(glob.glob(os.path.join(run_dir, "demos", "demo_*.csv")))
 
 
+# The six panels of the trajectory figure: (trajectory.csv column stem, label, unit, scale).
+POSE_PANELS = [("x_VE_V", "x", "m", 1.0), ("y_VE_V", "y", "m", 1.0), ("z_VE_V", "z", "m", 1.0),
+               ("roll_VE", "roll", "deg", 180.0 / math.pi),
+               ("pitch_VE", "pitch", "deg", 180.0 / math.pi),
+               ("yaw_VE", "yaw", "deg", 180.0 / math.pi)]
+
+# Paper size: two columns of an IEEE page (7.16 in) at 200 dpi, fonts of 8-9 pt.
+PAPER_RC = {"font.size": 8, "axes.labelsize": 8, "axes.titlesize": 9, "xtick.labelsize": 8,
+            "ytick.labelsize": 8, "legend.fontsize": 8, "lines.linewidth": 1.0}
+TRAJECTORY_FIGSIZE_IN = (7.16, 4.5)
+TRAJECTORY_DPI = 200
+
+# The moments marked on every panel: events.jsonl type (and phase) -> label, colour, style.
+MARKS = [("perturbation_start", None, "push", "tab:red", "-"),
+         ("grasp", None, "grasp", "tab:green", "--"),
+         ("task_phase", "turn", "turn", "tab:purple", "-."),
+         ("release", None, "release", "tab:orange", ":")]
+
+
+def read_events(run_dir):
+    path = os.path.join(run_dir, "events.jsonl")
+    if not os.path.isfile(path):
+        return []
+    with open(path) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def event_marks(events):
+    """(label, colour, style, [t_s...]) of the pushes, the grasp, the turn and the release."""
+    marks = []
+    for kind, phase, label, colour, style in MARKS:
+        times = [e["t_s"] for e in events
+                 if e.get("type") == kind and (phase is None or e.get("phase") == phase)]
+        marks.append((label, colour, style, times))
+    return marks
+
+
 def plot_trajectory(args):
+    """E in the valve frame V against time: x, y, z (m) above roll, pitch, yaw (deg); the
+    demonstrations (time from the reach's start), the DMP's desired pose and the reproduction
+    from the reach on; pushes, grasp, turn and release as vertical lines. Returns what it drew
+    (written to --describe as JSON)."""
     run = read_csv(os.path.join(args.run_dir, "trajectory.csv"))
-    reaching = (phase_code("reach"), phase_code("grasp"))
-    reach = [i for i, p in enumerate(run["task_phase"]) if p in reaching]
+    reach = [i for i, p in enumerate(run["task_phase"]) if p == phase_code("reach")]
     if not reach:
         raise SystemExit(f"{args.run_dir}: the run never reached for the valve")
     t0 = run["t_s"][reach[0]]
+    shown = range(reach[0], len(run["t_s"]))  # from the reach to the run's end
+    t_run = [run["t_s"][i] for i in shown]
     demos = [read_csv(f) for f in demo_files(args.run_dir)]
-    fig = plt.figure(figsize=(12, 7))
-    ax3 = fig.add_subplot(1, 4, (1, 3), projection="3d")
-    for d in demos:
-        ax3.plot(d["x_VE_V_m"], d["y_VE_V_m"], d["z_VE_V_m"], "k--", lw=0.8)
-    ax3.plot([run["x_VE_V_m"][i] for i in reach], [run["y_VE_V_m"][i] for i in reach],
-             [run["z_VE_V_m"][i] for i in reach], "b-", lw=1.6, label="reproduction")
-    ax3.scatter([0], [0], [0], c="g", s=30, label="goal (grasp)")
-    ax3.set_xlabel("x_V [m]")
-    ax3.set_ylabel("y_V [m]")
-    ax3.set_zlabel("z_V [m]")
-    ax3.legend(loc="upper left")
-    ax3.set_title("E in the valve frame")
-    for k, name in enumerate(AXES):
-        ax = fig.add_subplot(6, 4, 4 * k + 4)
-        for d in demos:
-            t = [x - d["t_s"][0] for x in d["t_s"]]
-            ax.plot(t, d[name], "k--", lw=0.6)
-        ax.plot([run["t_s"][i] - t0 for i in reach], [run[name][i] for i in reach], "b-", lw=1.2)
-        ax.set_ylabel(name.replace("_VE", "").replace("_V", ""), fontsize=7)
-        ax.tick_params(labelsize=6)
-    fig.tight_layout()
+    marks = event_marks(read_events(args.run_dir))
+    plt.rcParams.update(PAPER_RC)
+    fig, axes = plt.subplots(2, 3, figsize=TRAJECTORY_FIGSIZE_IN, sharex=True)
+    drawn = {"file": None, "size_px": [round(TRAJECTORY_FIGSIZE_IN[0] * TRAJECTORY_DPI),
+                                       round(TRAJECTORY_FIGSIZE_IN[1] * TRAJECTORY_DPI)],
+             "axes": []}
+    for ax, (stem, name, unit, scale) in zip(axes.flat, POSE_PANELS):
+        column = f"{stem}_{'m' if unit == 'm' else 'rad'}"
+        desired = f"{stem}_des_{'m' if unit == 'm' else 'rad'}"
+        for k, d in enumerate(demos):
+            ax.plot([t0 + t - d["t_s"][0] for t in d["t_s"]], [v * scale for v in d[column]],
+                    color="0.6", lw=0.7, label=f"demonstrations ({len(demos)})" if k == 0 else None)
+        ax.plot(t_run, [run[desired][i] * scale for i in shown], "k--", lw=1.0,
+                label="DMP desired")
+        ax.plot(t_run, [run[column][i] * scale for i in shown], color="tab:blue", lw=1.3,
+                label="reproduction")
+        for label, colour, style, times in marks:
+            for j, t in enumerate(times):
+                ax.axvline(t, color=colour, ls=style, lw=0.9, label=label if j == 0 else None)
+        ax.set_ylabel(f"{name} ({unit})")
+        ax.grid(True, alpha=0.3, lw=0.5)
+        drawn["axes"].append({"ylabel": ax.get_ylabel(), "xlabel": "",
+                              "lines": [ln.get_label() for ln in ax.get_lines()
+                                        if not ln.get_label().startswith("_")]})
+    for ax in axes[1]:
+        ax.set_xlabel("time (s)")
+    for ax, entry in zip(axes.flat, drawn["axes"]):
+        entry["xlabel"] = ax.get_xlabel()
+    fig.suptitle("end effector E in the valve frame V", fontsize=9)
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), frameon=False,
+               bbox_to_anchor=(0.5, 0.0), handlelength=2.2, columnspacing=1.2)
+    fig.tight_layout(rect=(0, 0.06, 1, 0.97))
     out = args.out or os.path.join(args.run_dir, "trajectory.png")
-    fig.savefig(out, dpi=120)
+    fig.savefig(out, dpi=TRAJECTORY_DPI)
+    drawn["file"] = out
+    drawn["legend"] = labels
+    drawn["marks"] = {label: times for label, _, _, times in marks}
+    drawn["font_pt"] = min(PAPER_RC[k] for k in PAPER_RC if k != "lines.linewidth")
+    plt.close(fig)
+    if args.describe:
+        with open(args.describe, "w") as f:
+            json.dump(drawn, f, indent=1)
     print(out)
+    return drawn
 
 
 def rollout_demos(model, paths):
@@ -147,6 +213,8 @@ def plot_rollout(args):
     out = args.out or os.path.splitext(args.rollout)[0] + ".png"
     fig.savefig(out, dpi=120)
     print(out)
+
+
 UNITS = {"_m": "m", "_deg": "deg", "_s": "s", "_N": "N", "_Ns": "N s", "_rad": "rad",
          "_m_s": "m/s", "_kg": "kg", "_Nm": "N m"}
 
@@ -216,7 +284,7 @@ def draw_series(ax, points, colour, label, success):
                [100.0 * p["hi"] - r for r, p in zip(rate, points)]]
         ax.errorbar(xs, rate, yerr=err, fmt="o-", color=colour, capsize=3, label=label)
         for x, y, p in zip(xs, rate, points):
-            ax.annotate(f"n={p['n']}", (x, y), fontsize=7, textcoords="offset points",
+            ax.annotate(f"n={p['n']}", (x, y), fontsize=8, textcoords="offset points",
                         xytext=(3, 3))
         return
     span = (max(xs) - min(xs)) if len(xs) > 1 else 1.0
@@ -261,6 +329,7 @@ def main(argv):
     t = sub.add_parser("trajectory")
     t.add_argument("run_dir")
     t.add_argument("-o", "--out")
+    t.add_argument("--describe", help="also write what was drawn (axes, labels, lines) as JSON")
     r = sub.add_parser("rollout")
     r.add_argument("rollout")
     r.add_argument("--model", required=True)

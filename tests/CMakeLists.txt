@@ -89,6 +89,11 @@ add_test(NAME scripts.plot_rollout
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_rollout_test.py
                  $<TARGET_FILE:valvesim>)
 set_tests_properties(scripts.plot_rollout PROPERTIES LABELS scripts)
+# plot.py trajectory draws the paper-like figure of a real run (the perturbed scenario).
+add_test(NAME scripts.plot_trajectory
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_trajectory_test.py
+                 $<TARGET_FILE:valvesim>)
+set_tests_properties(scripts.plot_trajectory PROPERTIES LABELS scripts)
 
 # Sweeps on a real single-node Slurm (munged, slurmctld, slurmd on localhost, started and
 # stopped by the test): a job array equals the same sweep run with GNU parallel, byte for byte.

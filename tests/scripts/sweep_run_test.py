@@ -4,6 +4,8 @@ episode for episode, the same bytes as run one at a time (every output but timin
 sweeps are refused before anything runs, naming the key; killing the driver stops its
 episodes; a held episode lock is never run twice; --resume runs exactly what is missing.
 
+plot.py sweep draws the summary of the real sweep.
+
 Usage: sweep_run_test.py VALVESIM_BINARY
 """
 import csv
@@ -12,6 +14,7 @@ import filecmp
 import json
 import os
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -20,6 +23,7 @@ import unittest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SWEEP = os.path.join(ROOT, "scripts", "sweep.py")
+PLOT = os.path.join(ROOT, "scripts", "plot.py")
 BASE = os.path.join(ROOT, "scenarios", "perturbed.json")
 BINARY = None
 
@@ -121,6 +125,17 @@ class SweepRunTest(unittest.TestCase):
         # The per-cell table: 2/2 in each cell, with its Wilson interval.
         self.assertIn("| all | perturbations/0/force_N/1=0 | 2 | 2 | 0 | 2/2 | 100% | 34%-100% |",
                       r.stdout)
+        # plot.py sweep draws this summary: every episode as a point and their mean.
+        for y in ("success", "rms_to_demo_mean_m"):
+            png = os.path.join(self.dir, f"{y}.png")
+            p = subprocess.run([sys.executable, PLOT, "sweep", parallel, "--x",
+                                "perturbations/0/force_N/1", "--y", y, "-o", png],
+                               capture_output=True, text=True)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(png, "rb") as f:
+                head = f.read(24)
+            self.assertEqual(head[:8], b"\x89PNG\r\n\x1a\n")
+            self.assertEqual(struct.unpack(">II", head[16:24]), (780, 504))  # 6.5 x 4.2 in, 120 dpi
         # --resume after a complete sweep runs nothing.
         r = self.sweep("run", sweep, "-o", parallel, "--jobs", "2", "--resume")
         self.assertIn("4 of 4 episodes already have a result", r.stderr)
