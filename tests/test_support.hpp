@@ -20,7 +20,10 @@ class TempDir {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = "valvesim_";
     name += info ? std::string(info->test_suite_name()) + "_" + info->name() : "test";
-    name += "_" + std::to_string(::getpid());  // concurrent runs of the suite do not collide
+    // Concurrent runs of the suite do not collide. (Appended piecewise: GCC 12 warns a false
+    // -Wrestrict on "_" + std::string.)
+    name += '_';
+    name += std::to_string(::getpid());
     path_ = std::filesystem::temp_directory_path() / name;
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
