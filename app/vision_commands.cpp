@@ -55,9 +55,9 @@ int RenderCommand(const RenderOptions& options, std::ostream& out) {
   load.overrides = options.overrides;
   const Scenario scenario = LoadSimulatedScenario(options.scenario, load);
   if (!(options.at_s >= 0.0 && options.at_s <= scenario.sim.duration_s)) {  // NaN too
-    throw UsageError("--at: expected a time in [0, sim.duration_s = " +
-                     FormatNumber(scenario.sim.duration_s) + "] s, got " +
-                     FormatNumber(options.at_s));
+    throw UsageError(
+        "--at: expected a time in [0, sim.duration_s = " + FormatNumber(scenario.sim.duration_s) +
+        "] s, got " + FormatNumber(options.at_s));
   }
   CheckScenarioInputs(scenario, options.scenario.string(), {.camera = true});
   CheckRenderingAvailable(scenario);

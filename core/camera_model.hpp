@@ -20,11 +20,11 @@ struct CameraParams {
   double cx_px = 320.0;
   double cy_px = 240.0;
   Vec3 mount_position_B_m = Vec3(0.55, 0.0, 0.15);  // optical centre in B
-  double tilt_down_deg = 5.0;   // optical axis below x_B: the whole panel in view at the hover
+  double tilt_down_deg = 5.0;  // optical axis below x_B: the whole panel in view at the hover
   double near_m = 0.05;
   double far_m = 30.0;
-  double image_noise_std = 0.0;     // seeded Gaussian noise on 8-bit intensities
-  double blur_sigma_px = 0.0;       // Gaussian blur (0 = none)
+  double image_noise_std = 0.0;  // seeded Gaussian noise on 8-bit intensities
+  double blur_sigma_px = 0.0;    // Gaussian blur (0 = none)
   // Noise of the "model" mode's detections: the panel's centre displaced by
   // model_position_noise_m per axis and the panel turned about its own centre by
   // model_yaw_noise_deg per axis (sim/detection_model.hpp), whatever its distance.
@@ -34,12 +34,12 @@ struct CameraParams {
   double model_yaw_noise_deg = 0.5;
   // Underwater look of the rendered image. Light from a surface point reaches the camera
   // attenuated by exp(-attenuation_per_m d) and is replaced by water_rgb (backscatter/fog).
-  Vec3 water_rgb = Vec3(0.05, 0.22, 0.26);   // linear 0..1, also the colour of open water
+  Vec3 water_rgb = Vec3(0.05, 0.22, 0.26);  // linear 0..1, also the colour of open water
   double attenuation_per_m = 0.12;
-  double ambient = 0.45;                     // diffuse daylight from above, 0..1
-  double lamp_intensity = 0.75;              // the vehicle's lamps, at the camera, 0..1
-  double lamp_cone_deg = 50.0;               // lamp half-angle around the optical axis
-  double seabed_depth_m = 9.0;               // seabed plane, z_W (NED, down), m
+  double ambient = 0.45;         // diffuse daylight from above, 0..1
+  double lamp_intensity = 0.75;  // the vehicle's lamps, at the camera, 0..1
+  double lamp_cone_deg = 50.0;   // lamp half-angle around the optical axis
+  double seabed_depth_m = 9.0;   // seabed plane, z_W (NED, down), m
 
   template <class A>
   void Serialize(A* a) {
@@ -81,9 +81,11 @@ struct CameraParams {
     a->Visit("seabed_depth_m", &seabed_depth_m, {.doc = "seabed plane depth z_W, m"});
     a->Check(near_m < far_m, "far_m", "far_m > near_m",
              [&] { return Got("far_m", far_m, "<=", "near_m", near_m); });
-    a->Check(0.0 <= cx_px && cx_px <= width_px, "cx_px", "a principal point in the image (0 <= cx_px <= width_px)",
+    a->Check(0.0 <= cx_px && cx_px <= width_px, "cx_px",
+             "a principal point in the image (0 <= cx_px <= width_px)",
              [&] { return Got("cx_px", cx_px, "vs", "width_px", width_px); });
-    a->Check(0.0 <= cy_px && cy_px <= height_px, "cy_px", "a principal point in the image (0 <= cy_px <= height_px)",
+    a->Check(0.0 <= cy_px && cy_px <= height_px, "cy_px",
+             "a principal point in the image (0 <= cy_px <= height_px)",
              [&] { return Got("cy_px", cy_px, "vs", "height_px", height_px); });
   }
 

@@ -11,7 +11,7 @@ namespace valvesim {
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 struct PanelDetection {
-  Pose3 X_CP = Pose3::Identity();    // panel frame P in the camera frame C
+  Pose3 X_CP = Pose3::Identity();  // panel frame P in the camera frame C
   // Covariance of the error (dp_CP_C [m], dtheta_C [rad]): position first, then a small
   // rotation vector, both in C axes, applied as X_CP_true = (exp(dtheta) X_CP) + dp.
   Mat6 cov_CP = Mat6::Identity() * 1e-4;

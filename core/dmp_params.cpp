@@ -10,7 +10,7 @@
 namespace valvesim {
 namespace {
 
-constexpr int kMaxBasis = 500;  // learning solves a num_samples x K least-squares problem
+constexpr int kMaxBasis = 500;      // learning solves a num_samples x K least-squares problem
 constexpr int kMaxSamples = 20000;  // 80 MB of basis matrix with the most Gaussians
 
 std::string Num(double v) {

@@ -21,12 +21,12 @@
 //                 tracks the position by IK while the vehicle moves and turns (see below) until
 //                 the approach is within align_exit_deg.
 //   kBackOff      (with the panel face known, DesiredEePose::X_BF) the arm's configuration for
-//                 the target, or the way to it from where the arm is, would bring a joint (slew link, upper arm, forearm: their ends,
-//                 less the link radius), the jaws' tips or the hull (its capsules' end
-//                 spheres) within keep_out_m of the face, by more than 5 mm (a push, drift, the
-//                 estimate): the arm holds while the vehicle backs away along the face's
-//                 normal, until that configuration clears the face by keep_out_m plus a
-//                 hysteresis (2 cm). So the vehicle backs off before the arm swings, and the
+//                 the target, or the way to it from where the arm is, would bring a joint (slew
+//                 link, upper arm, forearm: their ends, less the link radius), the jaws' tips or
+//                 the hull (its capsules' end spheres) within keep_out_m of the face, by more than
+//                 5 mm (a push, drift, the estimate): the arm holds while the vehicle backs away
+//                 along the face's normal, until that configuration clears the face by keep_out_m
+//                 plus a hysteresis (2 cm). So the vehicle backs off before the arm swings, and the
 //                 approach never pushes the vehicle or the arm into the face. At the other
 //                 levels the vehicle moves toward the face no faster than keep_out_gain_1_s
 //                 times the clearance's margin over keep_out_m, so it comes up to the keep-out

@@ -52,7 +52,8 @@ std::array<LinkLoad, 4> ArmLinkLoads_B(const VehicleParams& vehicle, const ArmPa
 
 double HullBuoyancy_N(const VehicleParams& vehicle, const ArmParams& arm) {
   double total = vehicle.mass_kg * vehicle.gravity_m_s2;
-  for (const JointParams* j : arm.joints()) total += j->link_mass_kg * vehicle.gravity_m_s2 - j->link_buoyancy_N;
+  for (const JointParams* j : arm.joints())
+    total += j->link_mass_kg * vehicle.gravity_m_s2 - j->link_buoyancy_N;
   return total + vehicle.net_buoyancy_N;
 }
 

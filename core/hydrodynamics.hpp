@@ -64,9 +64,9 @@ Vec3 EffectiveCentreOfGravity_B(const VehicleParams& vehicle, const ArmParams& a
 /// Kirchhoff equations of a body with M_RB + M_A are then those of a rigid body): the
 /// loader rejects unequal ones. Not modelled: the inertial force of an accelerating current.
 struct BaseMassProperties {
-  double mass_kg = 0.0;             // rigid + added
-  Vec3 p_BoC_B_m = Vec3::Zero();    // composite centre C in B
-  Mat3 I_C_B_kgm2 = Mat3::Zero();   // inertia tensor about C, B axes
+  double mass_kg = 0.0;            // rigid + added
+  Vec3 p_BoC_B_m = Vec3::Zero();   // composite centre C in B
+  Mat3 I_C_B_kgm2 = Mat3::Zero();  // inertia tensor about C, B axes
 };
 BaseMassProperties VehicleBaseMassProperties(const VehicleParams& vehicle, const Vec3& p_BoG_B);
 

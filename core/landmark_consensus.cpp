@@ -1,18 +1,17 @@
 #include "core/landmark_consensus.hpp"
 
+#include <Eigen/Cholesky>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-
-#include <Eigen/Cholesky>
 
 namespace valvesim {
 
 LandmarkConsensus::LandmarkConsensus(int needed, double gate_d2)
     : needed_(needed), gate_d2_(gate_d2) {
   if (needed < 1 || needed > kMaxNeeded || !(gate_d2 > 0.0)) {
-    std::fprintf(stderr, "valvesim: LandmarkConsensus: needed %d or gate %g out of range\n",
-                 needed, gate_d2);
+    std::fprintf(stderr, "valvesim: LandmarkConsensus: needed %d or gate %g out of range\n", needed,
+                 gate_d2);
     std::abort();
   }
 }

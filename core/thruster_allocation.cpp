@@ -52,7 +52,8 @@ int ControlledRank(const std::vector<ThrusterParams>& thrusters) {
 ThrusterAllocator::ThrusterAllocator(const std::vector<ThrusterParams>& thrusters)
     : T_(ConfigurationMatrix(thrusters)) {
   if (ControlledRank(thrusters) != 4) {
-    std::fprintf(stderr, "ThrusterAllocator: the thrusters cannot produce X, Y, Z, N independently\n");
+    std::fprintf(stderr,
+                 "ThrusterAllocator: the thrusters cannot produce X, Y, Z, N independently\n");
     std::abort();
   }
   const Eigen::Matrix<double, 4, Eigen::Dynamic> T4 = ControlledRows(T_);
@@ -62,7 +63,8 @@ ThrusterAllocator::ThrusterAllocator(const std::vector<ThrusterParams>& thruster
   for (const ThrusterParams& t : thrusters) max_thrust_N_.push_back(t.max_thrust_N);
 }
 
-AllocationResult ThrusterAllocator::Allocate(const Wrench4& tau, std::span<double> thrusts_N) const {
+AllocationResult ThrusterAllocator::Allocate(const Wrench4& tau,
+                                             std::span<double> thrusts_N) const {
   AllocationResult result;
   double worst = 1.0;  // largest |f_i| / max_i, at least 1
   for (int i = 0; i < num_thrusters(); ++i) {

@@ -40,7 +40,7 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> ConfigurationMatrix(
 int ControlledRank(const std::vector<ThrusterParams>& thrusters);
 
 struct AllocationResult {
-  double scale = 1.0;          // 1 when nothing saturated, else the factor applied (0, 1)
+  double scale = 1.0;  // 1 when nothing saturated, else the factor applied (0, 1)
   bool saturated = false;
 };
 

@@ -22,7 +22,8 @@ VelocityController::VelocityController(const VelocityControllerParams& params,
       kd_(FromVector(params.kd)),
       max_(FromVector(params.max_wrench)),
       lin_(params.damping_feedforward ? ControlledAxes(vehicle.linear_damping) : Vec4::Zero()),
-      quad_(params.damping_feedforward ? ControlledAxes(vehicle.quadratic_damping) : Vec4::Zero()) {}
+      quad_(params.damping_feedforward ? ControlledAxes(vehicle.quadratic_damping) : Vec4::Zero()) {
+}
 
 void VelocityController::Reset() {
   integral_.setZero();

@@ -24,43 +24,51 @@ struct VelocityControllerParams {
   // Per axis (u, v, w, r). Defaults: a PI loop of about 1 rad/s natural frequency on the
   // ~153 kg surge/sway/heave mass (vehicle + added mass + arm), softer on yaw, whose strong
   // hydrodynamic damping already dominates.
-  std::vector<double> kp{300.0, 300.0, 300.0, 100.0};  // N/(m/s); N m/(rad/s) for r
-  std::vector<double> ki{150.0, 150.0, 150.0, 200.0};  // N/m; N m/rad for r
-  std::vector<double> kd{0.0, 0.0, 0.0, 0.0};          // N/(m/s^2), on the measurement
+  std::vector<double> kp{300.0, 300.0, 300.0, 100.0};         // N/(m/s); N m/(rad/s) for r
+  std::vector<double> ki{150.0, 150.0, 150.0, 200.0};         // N/m; N m/rad for r
+  std::vector<double> kd{0.0, 0.0, 0.0, 0.0};                 // N/(m/s^2), on the measurement
   std::vector<double> max_wrench{300.0, 150.0, 300.0, 75.0};  // |X|, |Y|, |Z| N; |N| N m
   bool damping_feedforward = true;  // add the model's damping at the setpoint
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("kp", &kp,
-             {.doc = "proportional gains on (u, v, w, r): N/(m/s), N m/(rad/s)", .min = 0.0,
+             {.doc = "proportional gains on (u, v, w, r): N/(m/s), N m/(rad/s)",
+              .min = 0.0,
               .fixed_size = true});
-    a->Visit("ki", &ki,
-             {.doc = "integral gains on (u, v, w, r): N/m, N m/rad", .min = 0.0, .fixed_size = true});
+    a->Visit(
+        "ki", &ki,
+        {.doc = "integral gains on (u, v, w, r): N/m, N m/rad", .min = 0.0, .fixed_size = true});
     a->Visit("kd", &kd,
              {.doc = "derivative gains on the measured (u, v, w, r): N/(m/s^2), N m/(rad/s^2)",
-              .min = 0.0, .fixed_size = true});
+              .min = 0.0,
+              .fixed_size = true});
     a->Visit("max_wrench", &max_wrench,
              {.doc = "output limits |X|, |Y|, |Z| (N) and |N| (N m); the integral stops winding "
                      "up at them",
-              .min = 0.0, .exclusive_min = true, .fixed_size = true});
+              .min = 0.0,
+              .exclusive_min = true,
+              .fixed_size = true});
     a->Visit("damping_feedforward", &damping_feedforward,
              {.doc = "add the vehicle's damping model at the setpoint to the PID output"});
   }
 };
 
 struct StationKeepingParams {
-  std::vector<double> gain_1_s{0.4, 0.4, 0.4, 0.5};       // x, y, z (m -> m/s), yaw (rad -> rad/s)
-  std::vector<double> max_velocity{0.5, 0.2, 0.5, 0.3};   // u, v, w m/s; r rad/s
+  std::vector<double> gain_1_s{0.4, 0.4, 0.4, 0.5};      // x, y, z (m -> m/s), yaw (rad -> rad/s)
+  std::vector<double> max_velocity{0.5, 0.2, 0.5, 0.3};  // u, v, w m/s; r rad/s
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("gain_1_s", &gain_1_s,
              {.doc = "position (x, y, z in B) and yaw error to velocity command gains, 1/s",
-              .min = 0.0, .fixed_size = true});
+              .min = 0.0,
+              .fixed_size = true});
     a->Visit("max_velocity", &max_velocity,
-             {.doc = "command limits on u, v, w (m/s) and r (rad/s)", .min = 0.0,
-              .exclusive_min = true, .fixed_size = true});
+             {.doc = "command limits on u, v, w (m/s) and r (rad/s)",
+              .min = 0.0,
+              .exclusive_min = true,
+              .fixed_size = true});
   }
 };
 

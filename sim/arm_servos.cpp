@@ -23,7 +23,8 @@ ArmServos::ArmServos(const Scenario& s, BulletWorld* bw, btMultiBody* mb)
     motors_[i]->setRhsClamp(j.max_speed_rad_s);
     bw_->world.addMultiBodyConstraint(motors_[i].get());
     if (!j.continuous) {
-      limits_[i] = std::make_unique<btMultiBodyJointLimitConstraint>(mb, link, j.min_rad, j.max_rad);
+      limits_[i] =
+          std::make_unique<btMultiBodyJointLimitConstraint>(mb, link, j.min_rad, j.max_rad);
       limits_[i]->setMaxAppliedImpulse(kLimitMaxTorque_Nm * dt_s_);
       bw_->world.addMultiBodyConstraint(limits_[i].get());
     }
@@ -45,7 +46,8 @@ void ArmServos::SetPositionTargets(const ArmJoints& q_rad, const ArmJoints& qd_f
     const double q = j.continuous ? q_rad[k] : std::clamp(q_rad[k], j.min_rad, j.max_rad);
     // rhs = kp * erp * (q - q_now) / dt + qd_now + kd * (qd_ff - qd_now), erp = 1, kd = 1.
     motors_[i]->setPositionTarget(q, j.position_gain_1_s * dt_s_);
-    motors_[i]->setVelocityTarget(std::clamp(qd_ff_rad_s[k], -j.max_speed_rad_s, j.max_speed_rad_s), 1.0);
+    motors_[i]->setVelocityTarget(std::clamp(qd_ff_rad_s[k], -j.max_speed_rad_s, j.max_speed_rad_s),
+                                  1.0);
   }
 }
 
@@ -53,7 +55,8 @@ void ArmServos::SetVelocityTargets(const ArmJoints& qd_rad_s) {
   for (std::size_t i = 0; i < 4; ++i) {
     const JointParams& j = joints_[i];
     motors_[i]->setPositionTarget(0.0, 0.0);
-    motors_[i]->setVelocityTarget(std::clamp(qd_rad_s[static_cast<int>(i)], -j.max_speed_rad_s, j.max_speed_rad_s), 1.0);
+    motors_[i]->setVelocityTarget(
+        std::clamp(qd_rad_s[static_cast<int>(i)], -j.max_speed_rad_s, j.max_speed_rad_s), 1.0);
   }
 }
 

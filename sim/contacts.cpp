@@ -6,13 +6,20 @@ namespace valvesim {
 
 std::string BodyPartName(int part) {
   switch (part) {
-    case kVehiclePart: return "vehicle";
-    case kArmSlewPart: return "arm_slew";
-    case kArmUpperPart: return "arm_upper";
-    case kArmForearmPart: return "arm_forearm";
-    case kArmWristPart: return "arm_wrist";
-    case kPanelPart: return "panel";
-    default: break;
+    case kVehiclePart:
+      return "vehicle";
+    case kArmSlewPart:
+      return "arm_slew";
+    case kArmUpperPart:
+      return "arm_upper";
+    case kArmForearmPart:
+      return "arm_forearm";
+    case kArmWristPart:
+      return "arm_wrist";
+    case kPanelPart:
+      return "panel";
+    default:
+      break;
   }
   if (part > kPanelPart) return "valve_" + std::to_string(part - kPanelPart - 1);
   return "part_" + std::to_string(part);
@@ -28,7 +35,8 @@ ContactMonitor::ContactMonitor(double event_impulse_Ns, int num_valves)
   active_.assign(n, 0);
 }
 
-void ContactMonitor::Scan(btCollisionDispatcher* dispatcher, double t_s, std::vector<Event>* events) {
+void ContactMonitor::Scan(btCollisionDispatcher* dispatcher, double t_s,
+                          std::vector<Event>* events) {
   std::fill(step_impulse_Ns_.begin(), step_impulse_Ns_.end(), 0.0);
   for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
     const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
@@ -37,7 +45,8 @@ void ContactMonitor::Scan(btCollisionDispatcher* dispatcher, double t_s, std::ve
     if (a >= kPanelPart) std::swap(a, b);
     if (a < 0 || a >= kNumRobotParts || b < kPanelPart || b - kPanelPart >= num_fixed_) continue;
     double impulse = 0.0;
-    for (int j = 0; j < m->getNumContacts(); ++j) impulse += m->getContactPoint(j).getAppliedImpulse();
+    for (int j = 0; j < m->getNumContacts(); ++j)
+      impulse += m->getContactPoint(j).getAppliedImpulse();
     step_impulse_Ns_[static_cast<std::size_t>(Index(a, b - kPanelPart))] += impulse;
   }
   stats_.last_step_max_impulse_Ns = 0.0;
@@ -60,15 +69,18 @@ void ContactMonitor::UpdatePair(int a, int f, double t_s, std::vector<Event>* ev
       peak_Ns_[k] = j;
       start_s_[k] = t_s;
       ++stats_.events;
-      events->push_back({t_s, "contact",
-                         {{"part", BodyPartName(a)}, {"with", BodyPartName(kPanelPart + f)},
-                          {"impulse_Ns", j}}});
+      events->push_back(
+          {t_s,
+           "contact",
+           {{"part", BodyPartName(a)}, {"with", BodyPartName(kPanelPart + f)}, {"impulse_Ns", j}}});
     }
     peak_Ns_[k] = std::max(peak_Ns_[k], j);
   } else if (active_[k] && t_s - last_above_s_[k] >= kContactQuiet_s) {
     active_[k] = 0;
-    events->push_back({t_s, "contact_end",
-                       {{"part", BodyPartName(a)}, {"with", BodyPartName(kPanelPart + f)},
+    events->push_back({t_s,
+                       "contact_end",
+                       {{"part", BodyPartName(a)},
+                        {"with", BodyPartName(kPanelPart + f)},
                         {"peak_impulse_Ns", peak_Ns_[k]},
                         {"duration_s", last_above_s_[k] - start_s_[k]}}});
   }

@@ -17,11 +17,16 @@ std::string Format(const char* fmt, double a, double b, double c) {
 
 const char* GripperPhaseName(GripperPhase phase) {
   switch (phase) {
-    case GripperPhase::kOpen: return "open";
-    case GripperPhase::kClosing: return "closing";
-    case GripperPhase::kGrasped: return "grasped";
-    case GripperPhase::kClosedEmpty: return "closed_empty";
-    case GripperPhase::kOpening: return "opening";
+    case GripperPhase::kOpen:
+      return "open";
+    case GripperPhase::kClosing:
+      return "closing";
+    case GripperPhase::kGrasped:
+      return "grasped";
+    case GripperPhase::kClosedEmpty:
+      return "closed_empty";
+    case GripperPhase::kOpening:
+      return "opening";
   }
   return "?";
 }
@@ -48,7 +53,8 @@ GraspCheck EvaluateGrasp(const Pose3& X_WE, std::span<const Pose3> X_WV,
   const Mat3 R_VE = X.linear().transpose() * X_WE.linear();
   const Mat3 flip = Eigen::AngleAxisd(kPi, Vec3::UnitZ()).toRotationMatrix();
   c.position_error_m = best;
-  c.angle_error_deg = RadToDeg(std::min(RotationAngle(R_VE), RotationAngle(flip.transpose() * R_VE)));
+  c.angle_error_deg =
+      RadToDeg(std::min(RotationAngle(R_VE), RotationAngle(flip.transpose() * R_VE)));
   c.approach_error_deg = RadToDeg(std::acos(std::clamp(R_VE(2, 2), -1.0, 1.0)));
   // y_E expressed in V is R_VE.col(1); its x_V component is the bar-direction leak.
   c.bar_error_deg = RadToDeg(std::asin(std::clamp(std::abs(R_VE(0, 1)), 0.0, 1.0)));
@@ -59,9 +65,10 @@ GraspCheck EvaluateGrasp(const Pose3& X_WE, std::span<const Pose3> X_WV,
                        c.position_error_m, k, position_tolerance_m);
   } else if (c.angle_error_deg > angle_tolerance_deg) {
     c.failed = "angle";
-    c.message = Format("the jaws are %.2f deg from the cross-bar alignment of valve %.0f "
-                       "(tolerance %.2f deg)",
-                       c.angle_error_deg, k, angle_tolerance_deg);
+    c.message = Format(
+        "the jaws are %.2f deg from the cross-bar alignment of valve %.0f "
+        "(tolerance %.2f deg)",
+        c.angle_error_deg, k, angle_tolerance_deg);
   } else {
     c.ok = true;
     c.message = Format("valve %.0f grasped %.4f m and %.2f deg from the ideal pose", k,

@@ -25,8 +25,8 @@ World::Impl::Impl(const Scenario& s)
   events.reserve(64);
   if (s.vehicle.trim_for_arm) {
     const Vec3 g = vehicle.p_BoG_B();
-    events.push_back({0.0, "vehicle_trim",
-                      {{"cg_x_B_m", g.x()}, {"cg_y_B_m", g.y()}, {"cg_z_B_m", g.z()}}});
+    events.push_back(
+        {0.0, "vehicle_trim", {{"cg_x_B_m", g.x()}, {"cg_y_B_m", g.y()}, {"cg_z_B_m", g.z()}}});
   }
 }
 
@@ -159,7 +159,8 @@ SceneState World::scene_state() const {
   scene.q_arm = impl_->vehicle.q();
   scene.jaw_gap_m = impl_->gripper.status().gap_m;
   scene.valve_angle_rad.resize(static_cast<std::size_t>(num_valves()));
-  for (int k = 0; k < num_valves(); ++k) scene.valve_angle_rad[static_cast<std::size_t>(k)] = valve_angle_rad(k);
+  for (int k = 0; k < num_valves(); ++k)
+    scene.valve_angle_rad[static_cast<std::size_t>(k)] = valve_angle_rad(k);
   return scene;
 }
 

@@ -64,6 +64,12 @@ add_test(NAME layering.includes
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering.includes PROPERTIES LABELS scripts)
 
+# Every C++ source formatted by the repository's .clang-format.
+add_test(NAME format.clang_format
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/format_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(format.clang_format PROPERTIES LABELS scripts)
+
 # The sweep and gate scripts (scripts/sweep*.py, scripts/regress*.py), without the executable.
 foreach(_name sweep_spec sweep_stats sweep_runner regress_compare plot_sweep)
   add_test(NAME scripts.${_name}

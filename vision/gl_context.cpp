@@ -1,8 +1,8 @@
 #include "vision/gl_context.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <cstdlib>
 #include <stdexcept>
@@ -21,14 +21,26 @@ GlContext::GlContext(int width_px, int height_px, int render_threads)
   // llvmpipe (not softpipe, ~20x slower) with a pinned thread count.
   ::setenv("GALLIUM_DRIVER", "llvmpipe", 0);
   ::setenv("LP_NUM_THREADS", std::to_string(render_threads).c_str(), 1);
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_BGRA, OSMESA_DEPTH_BITS, 24,
-                         OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
-                         OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_BGRA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!impl_->context) {
-    throw std::runtime_error("cannot create an OSMesa OpenGL 3.3 core context (is Mesa's "
-                             "llvmpipe available?)");
+    throw std::runtime_error(
+        "cannot create an OSMesa OpenGL 3.3 core context (is Mesa's "
+        "llvmpipe available?)");
   }
   impl_->buffer.assign(static_cast<std::size_t>(width_px) * height_px * 4, 0);
   MakeCurrent();
@@ -40,8 +52,7 @@ GlContext::~GlContext() {
 }
 
 void GlContext::MakeCurrent() {
-  if (!OSMesaMakeCurrent(impl_->context, impl_->buffer.data(), GL_UNSIGNED_BYTE, width_,
-                         height_)) {
+  if (!OSMesaMakeCurrent(impl_->context, impl_->buffer.data(), GL_UNSIGNED_BYTE, width_, height_)) {
     throw std::runtime_error("OSMesaMakeCurrent failed");
   }
 }

@@ -9,9 +9,8 @@
 // it from an offset drawn from the stream. Rows are thus independent draws of one large
 // sample; pixels within a row are independent.
 #include <cstdint>
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "core/camera_model.hpp"
 

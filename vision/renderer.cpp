@@ -1,8 +1,8 @@
 #include "vision/renderer.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <algorithm>
 #include <cmath>
@@ -227,7 +227,9 @@ int DrawRank(const SceneObject& o) {
   return 6;
 }
 
-void SetMatrix(GLint loc, const Eigen::Matrix4f& m) { glUniformMatrix4fv(loc, 1, GL_FALSE, m.data()); }
+void SetMatrix(GLint loc, const Eigen::Matrix4f& m) {
+  glUniformMatrix4fv(loc, 1, GL_FALSE, m.data());
+}
 
 }  // namespace
 

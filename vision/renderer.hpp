@@ -10,9 +10,8 @@
 // the top. The camera is at X_WC = X_WB * X_BC. Deterministic: the same scene gives the same
 // pixels (also across llvmpipe thread counts). One GL context per Renderer, made once.
 #include <memory>
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "core/scenario.hpp"
 #include "core/scene.hpp"

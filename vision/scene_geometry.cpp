@@ -40,8 +40,8 @@ void AddPanel(const Scenario& s, std::vector<SceneObject>* out) {
   SceneObject face = Object(Anchor::kPanel, 0, Vec3::Ones());
   face.material = Material::kPanelTexture;
   // Lit per vertex: cells of about 5 cm, a few degrees of the lamp's cone from 0.5 m.
-  AppendRectangleZ(&face.mesh, -p.width_m / 2, -p.height_m / 2, p.width_m / 2, p.height_m / 2,
-                   0.0, 1.0, 1.0, std::max(1, static_cast<int>(std::ceil(p.width_m / 0.05))),
+  AppendRectangleZ(&face.mesh, -p.width_m / 2, -p.height_m / 2, p.width_m / 2, p.height_m / 2, 0.0,
+                   1.0, 1.0, std::max(1, static_cast<int>(std::ceil(p.width_m / 0.05))),
                    std::max(1, static_cast<int>(std::ceil(p.height_m / 0.05))));
   out->push_back(std::move(face));
   SceneObject body = Object(Anchor::kPanel, 0, kPanelBody);
@@ -68,8 +68,7 @@ void AddValves(const Scenario& s, std::vector<SceneObject>* out) {
                    0.02, 0.012, 6);
     out->push_back(std::move(stem));
     SceneObject bar = Object(Anchor::kValve, k, kHandle);
-    AppendCylinder(&bar.mesh,
-                   MakePose(AlongZ(Vec3::UnitX()), Vec3(-p.crossbar_length_m / 2, 0, 0)),
+    AppendCylinder(&bar.mesh, MakePose(AlongZ(Vec3::UnitX()), Vec3(-p.crossbar_length_m / 2, 0, 0)),
                    p.crossbar_diameter_m / 2, p.crossbar_length_m, 16);
     out->push_back(std::move(bar));
   }
@@ -192,15 +191,16 @@ cv::Mat GenerateSeabedTexture(int size_px) {
     const double k = static_cast<double>(size_px) / cells;
     cv::resize(wrapped, up, cv::Size(), k, k, cv::INTER_CUBIC);
     const int off = static_cast<int>(std::lround(2 * k));
-    field += up(cv::Rect(off, off, size_px, size_px)) * (18.0 * std::sqrt(cells / 4.0) / cells * 4.0);
+    field +=
+        up(cv::Rect(off, off, size_px, size_px)) * (18.0 * std::sqrt(cells / 4.0) / cells * 4.0);
   }
   cv::Mat tex(size_px, size_px, CV_8UC3);
   for (int r = 0; r < size_px; ++r) {
     for (int c = 0; c < size_px; ++c) {
       const float v = field.at<float>(r, c);
-      tex.at<cv::Vec3b>(r, c) = cv::Vec3b(cv::saturate_cast<uchar>(105 + v),
-                                          cv::saturate_cast<uchar>(135 + v),
-                                          cv::saturate_cast<uchar>(150 + v * 1.1));
+      tex.at<cv::Vec3b>(r, c) =
+          cv::Vec3b(cv::saturate_cast<uchar>(105 + v), cv::saturate_cast<uchar>(135 + v),
+                    cv::saturate_cast<uchar>(150 + v * 1.1));
     }
   }
   for (int i = 0; i < 220; ++i) {  // pebbles and shells

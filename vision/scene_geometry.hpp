@@ -8,9 +8,8 @@
 //   vehicle (B): the Girona500's three hulls and the arm's base housing;
 //   arm links L1..L4 (A, core/arm_kinematics.hpp) and the two jaws (E, opening along y_E);
 //   seabed (W): a textured plane at z_W = camera.seabed_depth_m.
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "core/scenario.hpp"
 #include "core/scene.hpp"
@@ -22,9 +21,9 @@ enum class Anchor { kWorld, kPanel, kValve, kBody, kArmLink, kJaw };
 enum class Material { kPlain, kPanelTexture, kSeabedTexture };
 
 struct SceneObject {
-  Mesh mesh;             // in the anchor's frame (a jaw: in E, before its opening offset)
+  Mesh mesh;  // in the anchor's frame (a jaw: in E, before its opening offset)
   Anchor anchor = Anchor::kWorld;
-  int index = 0;         // valve k, arm link 0..3 (L1..L4), jaw side -1 / +1
+  int index = 0;  // valve k, arm link 0..3 (L1..L4), jaw side -1 / +1
   Material material = Material::kPlain;
   Vec3 rgb = Vec3::Ones();  // albedo for kPlain, linear 0..1
   Eigen::Vector2d uv_scale = Eigen::Vector2d::Ones();
@@ -37,8 +36,8 @@ std::vector<SceneObject> BuildSceneObjects(const Scenario& scenario);
 struct AnchorPoses {
   Pose3 X_WP;
   Pose3 X_WB;
-  std::vector<Pose3> X_WV;       // per valve
-  std::array<Pose3, 5> X_WL;     // L1..L4 and E
+  std::vector<Pose3> X_WV;    // per valve
+  std::array<Pose3, 5> X_WL;  // L1..L4 and E
   double jaw_gap_m = 0.0;
 };
 

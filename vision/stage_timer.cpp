@@ -4,12 +4,18 @@ namespace valvesim {
 
 const char* VisionStageName(VisionStage stage) {
   switch (stage) {
-    case VisionStage::kRender: return "render";
-    case VisionStage::kNoise: return "noise";
-    case VisionStage::kOrb: return "orb";
-    case VisionStage::kMatching: return "matching";
-    case VisionStage::kPose: return "pose";
-    case VisionStage::kValves: return "valves";
+    case VisionStage::kRender:
+      return "render";
+    case VisionStage::kNoise:
+      return "noise";
+    case VisionStage::kOrb:
+      return "orb";
+    case VisionStage::kMatching:
+      return "matching";
+    case VisionStage::kPose:
+      return "pose";
+    case VisionStage::kValves:
+      return "valves";
   }
   return "?";
 }

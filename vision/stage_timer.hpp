@@ -9,12 +9,12 @@
 namespace valvesim {
 
 enum class VisionStage : int {
-  kRender = 0,   // OSMesa draw + readback
-  kNoise,        // blur + noise, colour -> grey
-  kOrb,          // ORB keypoints + descriptors on the frame
-  kMatching,     // descriptor matching + ratio test
-  kPose,         // RANSAC homography, checks, PnP, covariance
-  kValves,       // Canny + Hough valve angles
+  kRender = 0,  // OSMesa draw + readback
+  kNoise,       // blur + noise, colour -> grey
+  kOrb,         // ORB keypoints + descriptors on the frame
+  kMatching,    // descriptor matching + ratio test
+  kPose,        // RANSAC homography, checks, PnP, covariance
+  kValves,      // Canny + Hough valve angles
 };
 inline constexpr int kNumVisionStages = 6;
 

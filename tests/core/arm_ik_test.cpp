@@ -10,10 +10,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "allocation_counter.hpp"  // the hot paths allocate nothing
 #include "core/rng.hpp"
 #include "core/vehicle_model.hpp"
-
-#include "allocation_counter.hpp"  // the hot paths allocate nothing
 
 namespace valvesim {
 

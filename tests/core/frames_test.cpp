@@ -94,7 +94,7 @@ TEST(Frames, CameraLooksForwardAndTiltsDown) {
   const Vec3 optical_axis_B = R_BC.col(2);
   EXPECT_NEAR(optical_axis_B.x(), std::cos(DegToRad(15.0)), 1e-15);
   EXPECT_NEAR(optical_axis_B.z(), std::sin(DegToRad(15.0)), 1e-15);  // +z_B is down
-  EXPECT_LT((R_BC.col(0) - Vec3::UnitY()).norm(), 1e-15);           // image x to starboard
+  EXPECT_LT((R_BC.col(0) - Vec3::UnitY()).norm(), 1e-15);            // image x to starboard
 }
 
 }  // namespace

@@ -51,7 +51,8 @@ TEST(Hydrodynamics, TrimPutsTheHydrostaticMomentToZero) {
   EXPECT_EQ(g.z(), v.p_BoG_B_m.z());
   // Moment about the B origin of every vertical load, level vehicle: (y W, -x W).
   Vec3 moment = v.mass_kg * v.gravity_m_s2 * g;
-  for (const LinkLoad& l : ArmLinkLoads_B(v, arm, InitialJoints(arm))) moment += l.wet_weight_N * l.p_BoLcm_B;
+  for (const LinkLoad& l : ArmLinkLoads_B(v, arm, InitialJoints(arm)))
+    moment += l.wet_weight_N * l.p_BoLcm_B;
   EXPECT_NEAR(moment.x(), 0.0, 1e-9);
   EXPECT_NEAR(moment.y(), 0.0, 1e-9);
   EXPECT_LT(g.x(), 0.0);  // the arm hangs forward: ballast moves aft
@@ -65,7 +66,9 @@ TEST(Hydrodynamics, ArmLinkCentresFollowTheKinematics) {
   const ArmJoints q(0.3, 0.8, -0.4, 1.0);
   const auto loads = ArmLinkLoads_B(v, arm, q);
   const auto X = ArmLinkPoses_A(arm, q);
-  EXPECT_NEAR((loads[1].p_BoLcm_B - (arm.mount_position_B_m + X[1] * arm.elevation.link_com_m)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(
+      (loads[1].p_BoLcm_B - (arm.mount_position_B_m + X[1] * arm.elevation.link_com_m)).norm(), 0.0,
+      1e-12);
   EXPECT_NEAR(loads[1].wet_weight_N, 2.0 * 9.81 - 9.81, 1e-12);
 }
 

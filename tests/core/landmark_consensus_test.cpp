@@ -77,9 +77,7 @@ struct Bench {
     nav.OnSensors(r);
     return nav.OnCamera(t, &d).update;
   }
-  double LandmarkErrorM() const {
-    return (nav.ekf().landmark(0)->p_WP_W - p_WP).norm();
-  }
+  double LandmarkErrorM() const { return (nav.ekf().landmark(0)->p_WP_W - p_WP).norm(); }
 };
 
 TEST(Navigator, AFirstSightingThatIsAnOutlierDoesNotBecomeTheLandmark) {

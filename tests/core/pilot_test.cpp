@@ -10,13 +10,12 @@
 #include <stdexcept>
 #include <vector>
 
+#include "allocation_counter.hpp"  // the hot paths allocate nothing
 #include "core/arm_ik.hpp"
 #include "core/hierarchical_controller.hpp"
 #include "core/kinematic_plant.hpp"
 #include "core/panel_model.hpp"
 #include "core/teleop.hpp"
-
-#include "allocation_counter.hpp"  // the hot paths allocate nothing
 
 namespace valvesim {
 namespace {

@@ -37,7 +37,8 @@ TEST(VelocityController, FeedforwardMakesTheSteadyIntegralVanish) {
   VelocityControllerParams p;
   VelocityController c(p, vehicle);
   Axis surge{153.0, 0.0, 148.0};
-  for (int i = 0; i < 30000; ++i) surge.Step(c.Update(Vec4(0.3, 0, 0, 0), Vec4(surge.v, 0, 0, 0), 0.001)[0], 0.001);
+  for (int i = 0; i < 30000; ++i)
+    surge.Step(c.Update(Vec4(0.3, 0, 0, 0), Vec4(surge.v, 0, 0, 0), 0.001)[0], 0.001);
   EXPECT_NEAR(surge.v, 0.3, 1e-4);
   EXPECT_NEAR(c.integral()[0], 0.0, 1e-3);
 }

@@ -43,8 +43,10 @@ class InterventionTest : public ::testing::Test {
     EXPECT_EQ(m["outcome"], "turned") << m.dump(2);
     EXPECT_TRUE(m["success"].get<bool>());
     EXPECT_LE(m["grasp_position_error_m"].get<double>(), defaults.task.grasp_position_tolerance_m);
-    EXPECT_LE(m["grasp_orientation_error_deg"].get<double>(), defaults.task.grasp_angle_tolerance_deg);
-    EXPECT_NEAR(m["valve_turned_deg"].get<double>(), defaults.task.turn_deg, defaults.task.turn_tolerance_deg);
+    EXPECT_LE(m["grasp_orientation_error_deg"].get<double>(),
+              defaults.task.grasp_angle_tolerance_deg);
+    EXPECT_NEAR(m["valve_turned_deg"].get<double>(), defaults.task.turn_deg,
+                defaults.task.turn_tolerance_deg);
     EXPECT_LT(m["rms_to_demo_mean_m"].get<double>(), max_rms_m);
     EXPECT_LT(m["max_contact_impulse_Ns"].get<double>(), defaults.task.collision_impulse_Ns);
   }
@@ -54,7 +56,8 @@ class InterventionTest : public ::testing::Test {
 };
 
 TEST_F(InterventionTest, NominalWithTheDetectionModelTurnsTheValve) {
-  const Json m = RunWithDemos(R"({"camera": {"mode": "model"}, "sim": {"duration_s": 60}})", "nominal");
+  const Json m =
+      RunWithDemos(R"({"camera": {"mode": "model"}, "sim": {"duration_s": 60}})", "nominal");
   EXPECT_EQ(exit_code_, 0);
   ExpectTurned(m, Scenario{});
   EXPECT_EQ(m["perception"], "model");
@@ -73,7 +76,8 @@ TEST_F(InterventionTest, ThePapersTwoPushesAreOvercome) {
 }
 
 TEST_F(InterventionTest, RenderedCameraAndVisionTurnTheValve) {
-  const Json m = RunWithDemos(R"({"camera": {"mode": "render"}, "sim": {"duration_s": 60}})", "rendered");
+  const Json m =
+      RunWithDemos(R"({"camera": {"mode": "render"}, "sim": {"duration_s": 60}})", "rendered");
   ExpectTurned(m, Scenario{});
   EXPECT_EQ(m["perception"], "render");
   EXPECT_GT(m["detection_rate"].get<double>(), 0.5);
@@ -144,7 +148,8 @@ TEST_F(InterventionTest, AStartTouchingThePanelIsABadScenario) {
 
 TEST_F(InterventionTest, WithoutACameraTheValveIsNeverFound) {
   const Json m = RunWithDemos(R"({"camera": {"mode": "off"}, "sim": {"duration_s": 30},
-                                  "task": {"wait_for_valve_timeout_s": 5}})", "blind");
+                                  "task": {"wait_for_valve_timeout_s": 5}})",
+                              "blind");
   EXPECT_EQ(exit_code_, 1);
   EXPECT_EQ(m["outcome"], "lost_valve");
   EXPECT_FALSE(m["success"].get<bool>());

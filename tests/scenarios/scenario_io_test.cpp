@@ -90,7 +90,9 @@ TEST_F(ScenarioIoTest, OutOfRangeValuesAreRejected) {
 
 TEST_F(ScenarioIoTest, AnOverrideOfInvalidUtf8IsRejected) {
   // Found by the override fuzzer: a bare word of invalid bytes could not be written back out.
-  options_.overrides = {"vehicle/mass_kg=\xcf\xcf\xcf\xf1" "camera"};
+  options_.overrides = {
+      "vehicle/mass_kg=\xcf\xcf\xcf\xf1"
+      "camera"};
   EXPECT_THAT(ErrorOf("{}"), HasSubstr("/vehicle/mass_kg: expected UTF-8 text, got invalid bytes"));
   options_.overrides = {"name=\xff"};
   EXPECT_THAT(ErrorOf("{}"), HasSubstr("/name: expected UTF-8 text"));

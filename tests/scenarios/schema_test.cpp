@@ -9,7 +9,8 @@ namespace {
 // The committed schema is generated from the same field lists the loader walks; it must be
 // regenerated (valvesim schema -o scenarios/valvesim.schema.json) whenever a field changes.
 TEST(Schema, CommittedSchemaMatchesTheCode) {
-  const auto committed = testing::ReadFile(testing::SourceDir() / "scenarios" / "valvesim.schema.json");
+  const auto committed =
+      testing::ReadFile(testing::SourceDir() / "scenarios" / "valvesim.schema.json");
   EXPECT_EQ(committed, ScenarioJsonSchema().dump(2) + "\n")
       << "scenarios/valvesim.schema.json is stale: run `valvesim schema -o "
          "scenarios/valvesim.schema.json`";
@@ -17,7 +18,8 @@ TEST(Schema, CommittedSchemaMatchesTheCode) {
 
 TEST(Schema, EveryFieldIsDocumentedAndObjectsAreClosed) {
   const Json schema = ScenarioJsonSchema();
-  std::function<void(const Json&, const std::string&)> walk = [&](const Json& s, const std::string& path) {
+  std::function<void(const Json&, const std::string&)> walk = [&](const Json& s,
+                                                                  const std::string& path) {
     if (s.value("type", "") == "object") {
       EXPECT_EQ(s.at("additionalProperties"), false) << path;
       for (const auto& [name, prop] : s.at("properties").items()) {

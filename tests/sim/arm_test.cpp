@@ -27,7 +27,8 @@ TEST(Arm, SimulatedToolPoseEqualsForwardKinematics) {
   Rng rng(5, "arm_test");
   for (int trial = 0; trial < 5; ++trial) {
     Scenario s = OpenWaterScenario();
-    s.vehicle.initial_rpy_deg = Vec3(rng.Uniform(-20, 20), rng.Uniform(-20, 20), rng.Uniform(-180, 180));
+    s.vehicle.initial_rpy_deg =
+        Vec3(rng.Uniform(-20, 20), rng.Uniform(-20, 20), rng.Uniform(-180, 180));
     s.arm.slew.initial_rad = rng.Uniform(-0.4, 1.5);
     s.arm.elevation.initial_rad = rng.Uniform(-0.1, 1.4);
     s.arm.elbow.initial_rad = rng.Uniform(-1.2, 0.6);
@@ -52,11 +53,12 @@ TEST(Arm, JointsTrackPositionTargetsWithinTheSpeedLimit) {
     max_rate = std::max(max_rate, w.joint_rates().cwiseAbs().maxCoeff());
   }
   const ArmJoints error = w.joint_angles() - target;
-  std::printf("[ measured ] joint tracking error after 5 s: %.2e %.2e %.2e %.2e deg, max rate %.4f rad/s\n",
-              RadToDeg(error[0]), RadToDeg(error[1]), RadToDeg(error[2]), RadToDeg(error[3]), max_rate);
+  std::printf(
+      "[ measured ] joint tracking error after 5 s: %.2e %.2e %.2e %.2e deg, max rate %.4f rad/s\n",
+      RadToDeg(error[0]), RadToDeg(error[1]), RadToDeg(error[2]), RadToDeg(error[3]), max_rate);
   for (int j = 0; j < 4; ++j) EXPECT_LT(std::abs(error[j]), DegToRad(0.5)) << "joint " << j;
   EXPECT_LE(max_rate, 0.73 * 1.001);  // within the solver's convergence
-  EXPECT_GT(max_rate, 0.72);  // the large moves ran at the limit
+  EXPECT_GT(max_rate, 0.72);          // the large moves ran at the limit
 }
 
 TEST(Arm, VelocityTargetsMoveAtTheRateAndStopAtTheLimit) {
@@ -112,8 +114,10 @@ TEST(Arm, MovingTheArmMovesTheFreeVehicleAsMomentumPredicts) {
   com_W(&arm1);
   const Vec3 dp = w.vehicle().X_WB.translation() - p0;
   const double dyaw = RpyFromRotation(w.vehicle().X_WB.linear()).z() - yaw0;
-  std::printf("[ measured ] arm swing: vehicle moved (%.4f, %.4f, %.4f) m, yawed %.4f rad; CoM shift %.2e m\n",
-              dp.x(), dp.y(), dp.z(), dyaw, max_com_shift);
+  std::printf(
+      "[ measured ] arm swing: vehicle moved (%.4f, %.4f, %.4f) m, yawed %.4f rad; CoM shift %.2e "
+      "m\n",
+      dp.x(), dp.y(), dp.z(), dyaw, max_com_shift);
   EXPECT_LT(max_com_shift, 2e-5);
   EXPECT_GT(dp.norm(), 0.003);
   // The vehicle's displacement opposes the arm's first-moment change (sign and size).

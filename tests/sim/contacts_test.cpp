@@ -15,7 +15,7 @@ using testing::EventField;
 using testing::EventsOfType;
 
 TEST(Contacts, DrivingIntoThePanelStopsTheRobotWithContactEvents) {
-  Scenario s;  // panel face 1.27 m ahead of the B origin, arm in its ready pose
+  Scenario s;             // panel face 1.27 m ahead of the B origin, arm in its ready pose
   s.panel.width_m = 3.0;  // a wall: the vehicle cannot slide around it
   s.panel.height_m = 3.0;
   PushParams push;
@@ -32,8 +32,9 @@ TEST(Contacts, DrivingIntoThePanelStopsTheRobotWithContactEvents) {
   const VehicleParams& v = s.vehicle;
   const double half = v.hull_length_m / 2 - v.hull_radius_m;
   std::vector<Vec3> ends_B;
-  for (const Vec3& c : {Vec3(0, -v.hull_lateral_m, -v.hull_vertical_m), Vec3(0, v.hull_lateral_m, -v.hull_vertical_m),
-                        Vec3(0, 0, v.hull_vertical_m)}) {
+  for (const Vec3& c :
+       {Vec3(0, -v.hull_lateral_m, -v.hull_vertical_m),
+        Vec3(0, v.hull_lateral_m, -v.hull_vertical_m), Vec3(0, 0, v.hull_vertical_m)}) {
     ends_B.push_back(c + Vec3(half, 0, 0));
     ends_B.push_back(c - Vec3(half, 0, 0));
   }
@@ -43,14 +44,17 @@ TEST(Contacts, DrivingIntoThePanelStopsTheRobotWithContactEvents) {
     w.Step();
     const Pose3 X_WB = w.vehicle().X_WB;
     max_x = std::max(max_x, X_WB.translation().x());
-    for (const Vec3& e : ends_B) closest = std::min(closest, face_x - (X_WB * e).x() - v.hull_radius_m);
+    for (const Vec3& e : ends_B)
+      closest = std::min(closest, face_x - (X_WB * e).x() - v.hull_radius_m);
   }
   std::vector<Event> events;
   w.DrainEvents(&events);
   const auto contacts = EventsOfType(events, "contact");
   const ContactStats& stats = w.contact_stats();
-  std::printf("[ measured ] into the panel: %zu contact events, max impulse %.3f N s, hull gap to the face %.4f m\n",
-              contacts.size(), stats.max_impulse_Ns, closest);
+  std::printf(
+      "[ measured ] into the panel: %zu contact events, max impulse %.3f N s, hull gap to the face "
+      "%.4f m\n",
+      contacts.size(), stats.max_impulse_Ns, closest);
   ASSERT_FALSE(contacts.empty());
   EXPECT_EQ(EventField<std::string>(contacts[0], "with"), "panel");
   EXPECT_GT(stats.max_impulse_Ns, s.contacts.event_impulse_Ns);

@@ -6,11 +6,10 @@
 #include <cstdlib>
 #include <new>
 
+#include "allocation_counter.hpp"  // the hot paths allocate nothing
 #include "core/arm_ik.hpp"
 #include "physics_test_support.hpp"
 #include "sim/world.hpp"
-
-#include "allocation_counter.hpp"  // the hot paths allocate nothing
 
 namespace valvesim {
 namespace {

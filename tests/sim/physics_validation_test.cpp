@@ -38,8 +38,7 @@ TEST(PhysicsValidation, JawsMustBeAbleToCloseOnTheCrossBar) {
                            "arm.gripper.open_width_m"),
             std::string::npos)
       << i.message;
-  EXPECT_NE(i.message.find("got 0.08 with jaws from 0.01 to 0.06"), std::string::npos)
-      << i.message;
+  EXPECT_NE(i.message.find("got 0.08 with jaws from 0.01 to 0.06"), std::string::npos) << i.message;
 }
 
 TEST(PhysicsValidation, ThrustersMustControlFourAxes) {

@@ -43,8 +43,9 @@ TEST(Valve, TurnsAboveBreakawayAtTheViscousRate) {
   const double torque = 2.5;
   Torque(&w, 2, torque, 0.3);  // 15 viscous time constants I / c
   const double expected = (torque - v.breakaway_torque_Nm) / v.viscous_Nm_s_rad;
-  std::printf("[ measured ] valve rate at %.2f N m: %.5f rad/s, (tau - breakaway) / c = %.5f rad/s\n", torque,
-              w.valve_rate_rad_s(2), expected);
+  std::printf(
+      "[ measured ] valve rate at %.2f N m: %.5f rad/s, (tau - breakaway) / c = %.5f rad/s\n",
+      torque, w.valve_rate_rad_s(2), expected);
   EXPECT_NEAR(w.valve_rate_rad_s(2) / expected, 1.0, 0.02);
   // Released, Coulomb friction brings it to rest and holds it.
   RunFor(&w, 0.5, s.sim.physics_dt_s);
@@ -132,13 +133,15 @@ TEST(Grasp, HeldValveTurnsWithTheWristAndStaysWhenReleased) {
   // Mid-turn, the valve's friction reacts through the arm: the free vehicle rolls the other
   // way (z_V = x_B here) until its restoring moment carries that torque.
   const double rate = w.valve_rate_rad_s(1);
-  const double friction = s.panel.valves[1].breakaway_torque_Nm + s.panel.valves[1].viscous_Nm_s_rad * rate;
+  const double friction =
+      s.panel.valves[1].breakaway_torque_Nm + s.panel.valves[1].viscous_Nm_s_rad * rate;
   const double vehicle_roll = RpyFromRotation(w.vehicle().X_WB.linear()).x() - roll0;
   RunFor(&w, 2.5, s.sim.physics_dt_s);
   const double turned = w.valve_angle_rad(1) - valve0;
-  std::printf("[ measured ] wrist rolled %.4f rad, valve turned %.4f rad; mid-turn valve rate %.3f rad/s, "
-              "friction %.3f N m, vehicle roll %.4f rad\n",
-              w.joint_angles()[3] - q0[3], turned, rate, friction, vehicle_roll);
+  std::printf(
+      "[ measured ] wrist rolled %.4f rad, valve turned %.4f rad; mid-turn valve rate %.3f rad/s, "
+      "friction %.3f N m, vehicle roll %.4f rad\n",
+      w.joint_angles()[3] - q0[3], turned, rate, friction, vehicle_roll);
   EXPECT_NEAR(turned, turn, DegToRad(2.0));
   EXPECT_NEAR(rate, s.arm.roll.max_speed_rad_s, 0.02);
   EXPECT_LT(vehicle_roll, -0.1 * friction / 56.0);

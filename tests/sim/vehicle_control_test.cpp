@@ -39,7 +39,8 @@ TEST(VehicleControl, VelocityPidHoldsTheCommandedSurge) {
   const Vec4 cmd(0.3, 0.0, 0.0, 0.0);
   Loop(&w, &vc, 20.0, [&](const VehicleState&) { return cmd; });
   const Vec4 nu = Measured(w.vehicle());
-  std::printf("[ measured ] velocity PID at 20 s: u %.4f v %.4f w %.4f r %.4f\n", nu[0], nu[1], nu[2], nu[3]);
+  std::printf("[ measured ] velocity PID at 20 s: u %.4f v %.4f w %.4f r %.4f\n", nu[0], nu[1],
+              nu[2], nu[3]);
   EXPECT_NEAR(nu[0], 0.3, 0.005);
   EXPECT_NEAR(nu[1], 0.0, 0.005);
   EXPECT_NEAR(nu[2], 0.0, 0.005);
@@ -64,7 +65,8 @@ TEST(VehicleControl, StationKeepingRecoversFromASwayPush) {
     return sk.Update(v.X_WB, hold, 0.0);
   });
   const double final_error = (w.vehicle().X_WB.translation() - hold).norm();
-  std::printf("[ measured ] station keeping: excursion %.3f m, error after 40 s %.4f m\n", worst, final_error);
+  std::printf("[ measured ] station keeping: excursion %.3f m, error after 40 s %.4f m\n", worst,
+              final_error);
   EXPECT_GT(worst, 0.05);  // the push did move the vehicle
   EXPECT_LT(final_error, 0.01);
   EXPECT_LT(std::abs(RpyFromRotation(w.vehicle().X_WB.linear()).z()), 0.01);

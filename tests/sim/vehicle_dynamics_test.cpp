@@ -20,7 +20,8 @@ using testing::RunFor;
 // the loads are a pure couple, whose stiffness about a horizontal axis is m.z().
 Vec3 HydrostaticFirstMoment_B(const World& w, const Scenario& s) {
   Vec3 m = s.vehicle.mass_kg * s.vehicle.gravity_m_s2 * w.centre_of_gravity_B();
-  for (const LinkLoad& l : ArmLinkLoads_B(s.vehicle, s.arm, InitialJoints(s.arm))) m += l.wet_weight_N * l.p_BoLcm_B;
+  for (const LinkLoad& l : ArmLinkLoads_B(s.vehicle, s.arm, InitialJoints(s.arm)))
+    m += l.wet_weight_N * l.p_BoLcm_B;
   return m;
 }
 
@@ -62,7 +63,8 @@ TEST(VehicleDynamics, NeutralVehicleHoversWithoutDrift) {
   const Pose3 X0 = w.vehicle().X_WB;
   RunFor(&w, 60.0, s.sim.physics_dt_s);
   const Pose3 X1 = w.vehicle().X_WB;
-  std::printf("[ measured ] hover drift over 60 s: %.3g m\n", (X1.translation() - X0.translation()).norm());
+  std::printf("[ measured ] hover drift over 60 s: %.3g m\n",
+              (X1.translation() - X0.translation()).norm());
   EXPECT_LT((X1.translation() - X0.translation()).norm(), 0.01);
   EXPECT_LT(RotationAngle(X0.linear().transpose() * X1.linear()), 1e-4);
 }
@@ -91,16 +93,23 @@ void ExpectRestoringTimeConstant(int axis) {
   }
   ASSERT_GT(angle.front(), 0.0);
   const double tau_measured = -1.0 / LogSlope(t, angle);
-  std::printf("[ measured ] %s decay: tau %.4f s, linearised model %.4f s (K %.2f N m/rad, I %.2f kg m^2)\n",
-              axis == 0 ? "roll" : "pitch", tau_measured, tau, K, I);
-  EXPECT_NEAR(tau_measured / tau, 1.0, 0.05) << "tau model " << tau << " s, measured " << tau_measured
-                                              << " s (K " << K << ", I " << I << ")";
+  std::printf(
+      "[ measured ] %s decay: tau %.4f s, linearised model %.4f s (K %.2f N m/rad, I %.2f kg "
+      "m^2)\n",
+      axis == 0 ? "roll" : "pitch", tau_measured, tau, K, I);
+  EXPECT_NEAR(tau_measured / tau, 1.0, 0.05) << "tau model " << tau << " s, measured "
+                                             << tau_measured << " s (K " << K << ", I " << I << ")";
   // The restoring stiffness includes the arm: it differs from the bare W z_G.
-  EXPECT_GT(std::abs(K - s.vehicle.mass_kg * s.vehicle.gravity_m_s2 * s.vehicle.p_BoG_B_m.z()), 5.0);
+  EXPECT_GT(std::abs(K - s.vehicle.mass_kg * s.vehicle.gravity_m_s2 * s.vehicle.p_BoG_B_m.z()),
+            5.0);
 }
 
-TEST(VehicleDynamics, RollOffsetDecaysWithTheLinearisedTimeConstant) { ExpectRestoringTimeConstant(0); }
-TEST(VehicleDynamics, PitchOffsetDecaysWithTheLinearisedTimeConstant) { ExpectRestoringTimeConstant(1); }
+TEST(VehicleDynamics, RollOffsetDecaysWithTheLinearisedTimeConstant) {
+  ExpectRestoringTimeConstant(0);
+}
+TEST(VehicleDynamics, PitchOffsetDecaysWithTheLinearisedTimeConstant) {
+  ExpectRestoringTimeConstant(1);
+}
 
 TEST(VehicleDynamics, UntrimmedVehicleSettlesWhereItsLoadsHangPlumb) {
   Scenario s = OpenWaterScenario();
@@ -112,8 +121,9 @@ TEST(VehicleDynamics, UntrimmedVehicleSettlesWhereItsLoadsHangPlumb) {
   const double pitch = std::atan2(-m.x(), std::hypot(m.y(), m.z()));
   RunFor(&w, 40.0, s.sim.physics_dt_s);
   const Vec3 rpy = RpyFromRotation(w.vehicle().X_WB.linear());
-  std::printf("[ measured ] untrimmed equilibrium roll %.5f / pitch %.5f rad, predicted %.5f / %.5f\n",
-              rpy.x(), rpy.y(), roll, pitch);
+  std::printf(
+      "[ measured ] untrimmed equilibrium roll %.5f / pitch %.5f rad, predicted %.5f / %.5f\n",
+      rpy.x(), rpy.y(), roll, pitch);
   EXPECT_NEAR(rpy.x(), roll, 2e-4);
   EXPECT_NEAR(rpy.y(), pitch, 2e-4);
   EXPECT_LT(pitch, -0.2);  // the arm pulls the nose down by a lot without trim
@@ -137,13 +147,14 @@ TEST(VehicleDynamics, SurgeForceReachesQuadraticTerminalVelocityWithAddedMassTim
   const double dt = s.sim.physics_dt_s;
   const auto n_tau = static_cast<int>(std::llround(tau / dt));
   for (int i = 0; i < n_tau; ++i) w.Step();
-  std::printf("[ measured ] surge u(tau = %.4f s) = %.5f m/s, model %.5f\n", tau, w.vehicle().v_WB_B().x(),
-              u_T * std::tanh(1.0));
+  std::printf("[ measured ] surge u(tau = %.4f s) = %.5f m/s, model %.5f\n", tau,
+              w.vehicle().v_WB_B().x(), u_T * std::tanh(1.0));
   EXPECT_NEAR(w.vehicle().v_WB_B().x() / (u_T * std::tanh(1.0)), 1.0, 0.02);
   for (int i = n_tau; i < 2 * n_tau; ++i) w.Step();
   EXPECT_NEAR(w.vehicle().v_WB_B().x() / (u_T * std::tanh(2.0)), 1.0, 0.02);
   RunFor(&w, 20.0, dt);
-  std::printf("[ measured ] surge terminal %.5f m/s, sqrt(F/148) = %.5f m/s\n", w.vehicle().v_WB_B().x(), u_T);
+  std::printf("[ measured ] surge terminal %.5f m/s, sqrt(F/148) = %.5f m/s\n",
+              w.vehicle().v_WB_B().x(), u_T);
   EXPECT_NEAR(w.vehicle().v_WB_B().x() / u_T, 1.0, 0.02);
   EXPECT_LT(std::abs(w.vehicle().v_WB_B().y()), 1e-3);
 }
@@ -162,8 +173,8 @@ TEST(VehicleDynamics, ImpulseChangesTheVelocityByJOverTheInertialMass) {
   w.Step();  // the impulse step
   const Vec3 dv = (w.system_momentum_W() - p0) / w.inertial_mass_kg();
   const Vec3 expected = push.impulse_Ns / w.inertial_mass_kg();  // m + m_added + arm links
-  std::printf("[ measured ] impulse dv %.5f, J/M %.5f m/s (relative error %.2e)\n", dv.norm(), expected.norm(),
-              (dv - expected).norm() / expected.norm());
+  std::printf("[ measured ] impulse dv %.5f, J/M %.5f m/s (relative error %.2e)\n", dv.norm(),
+              expected.norm(), (dv - expected).norm() / expected.norm());
   EXPECT_LT((dv - expected).norm(), 0.03 * expected.norm()) << dv.transpose();
   // The centre of mass moves at that velocity (momentum bookkeeping is consistent).
   const Vec3 c0 = w.system_com_W();
@@ -183,7 +194,8 @@ TEST(VehicleDynamics, ConstantCurrentCarriesTheVehicleThroughQuadraticDrag) {
   const double T = 20.0;
   RunFor(&w, T, s.sim.physics_dt_s);
   const double expected = c - c / (1.0 + 148.0 * c * T / M);
-  std::printf("[ measured ] current drift v(20 s) = %.5f m/s, model %.5f\n", w.vehicle().v_WB_W.y(), expected);
+  std::printf("[ measured ] current drift v(20 s) = %.5f m/s, model %.5f\n", w.vehicle().v_WB_W.y(),
+              expected);
   EXPECT_NEAR(w.vehicle().v_WB_W.y() / expected, 1.0, 0.03);
 }
 

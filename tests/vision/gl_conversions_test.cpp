@@ -23,8 +23,8 @@ TEST(GlConversions, ProjectionMatchesPinholeIntrinsics) {
   c.cx_px = 317.3;  // off-centre, to catch a sign error on the principal point
   c.cy_px = 243.9;
   const Pose3 X_WC = MakePose(RotationFromRpy(0.3, -0.2, 1.1), Vec3(1.0, -2.0, 5.0));
-  for (const Vec3& p_C : {Vec3(0, 0, 1), Vec3(0.3, -0.2, 2.0), Vec3(-0.5, 0.4, 1.3),
-                          Vec3(1.0, 0.7, 4.0)}) {
+  for (const Vec3& p_C :
+       {Vec3(0, 0, 1), Vec3(0.3, -0.2, 2.0), Vec3(-0.5, 0.4, 1.3), Vec3(1.0, 0.7, 4.0)}) {
     const Vec3 p_W = X_WC * p_C;
     const Eigen::Vector2d gl = GlPixel(c, X_WC, p_W);
     EXPECT_NEAR(gl.x(), c.fx_px * p_C.x() / p_C.z() + c.cx_px, 1e-3);

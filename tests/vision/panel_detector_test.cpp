@@ -100,9 +100,11 @@ TEST_F(PanelDetectorTest, TrackingWithAPriorIsAsAccurate) {
     const std::vector<double> angles = RandomAngles(rng, s.panel.valves.size());
     const Pose3 X_CP = X_WC.inverse() * s.panel.X_WP();
     // A prior off by what one camera period of motion gives: 2 cm and 1.5 deg.
-    const Pose3 prior = MakePose(Eigen::AngleAxisd(DegToRad(1.5), Vec3(0.3, 1, 0.2).normalized())
-                                         .toRotationMatrix(),
-                                 Vec3(0.02, -0.01, 0.01)) * X_CP;
+    const Pose3 prior =
+        MakePose(
+            Eigen::AngleAxisd(DegToRad(1.5), Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix(),
+            Vec3(0.02, -0.01, 0.01)) *
+        X_CP;
     const auto d = pipeline_->Process(SceneForCamera(s, X_WC, angles), prior);
     tracked += pipeline_->diagnostics().tracked ? 1 : 0;
     Accumulate(s, d, X_CP, angles, &st);

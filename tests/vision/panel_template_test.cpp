@@ -40,7 +40,8 @@ TEST(PanelTemplate, ValveBossesSitAtTheValvePositions) {
   for (const ValveParams& v : p.valves) {
     // Plain light steel inside the boss, the black ring just outside it.
     for (double f : {0.0, 0.5, 0.85}) {
-      const cv::Point2d px = TemplatePixelFromPanelPoint(p, t.size(), v.position_P_m + Eigen::Vector2d(f * r, 0));
+      const cv::Point2d px =
+          TemplatePixelFromPanelPoint(p, t.size(), v.position_P_m + Eigen::Vector2d(f * r, 0));
       const cv::Vec3b c = t.at<cv::Vec3b>(cvRound(px.y), cvRound(px.x));
       EXPECT_GT(c[0], 150);
       EXPECT_NEAR(c[0], c[2], 12);  // grey, not the yellow paint
@@ -55,7 +56,8 @@ TEST(PanelTemplate, PixelMappingRoundTrips) {
   const PanelParams p;
   const cv::Size size(800, 500);
   const Eigen::Vector2d xy(0.123, -0.2);
-  const Eigen::Vector2d back = PanelPointFromTemplatePixel(p, size, TemplatePixelFromPanelPoint(p, size, xy));
+  const Eigen::Vector2d back =
+      PanelPointFromTemplatePixel(p, size, TemplatePixelFromPanelPoint(p, size, xy));
   EXPECT_NEAR((back - xy).norm(), 0.0, 1e-12);
   // Pixel (0, 0)'s centre is half a pixel inside the top-left corner.
   const Eigen::Vector2d tl = PanelPointFromTemplatePixel(p, size, {0, 0});

@@ -25,7 +25,8 @@ TEST_F(RendererTest, ImageHasTheCameraSize) {
   EXPECT_EQ(img.cols, 640);
   EXPECT_EQ(img.rows, 480);
   EXPECT_EQ(img.type(), CV_8UC3);
-  EXPECT_NE(renderer_->gl_renderer().find("llvmpipe"), std::string::npos) << renderer_->gl_renderer();
+  EXPECT_NE(renderer_->gl_renderer().find("llvmpipe"), std::string::npos)
+      << renderer_->gl_renderer();
 }
 
 TEST_F(RendererTest, FaceEdgesAppearWhereTheIntrinsicsPutThem) {
@@ -68,9 +69,9 @@ TEST_F(RendererTest, CrossBarIsDrawnAtItsAngle) {
       for (bool on_bar : {true, false}) {
         const Vec3 p_V = on_bar ? Vec3(along, 0, 0) : Vec3(0, along, 0);
         const Vec3 q = X_CV * p_V;
-        const cv::Vec3b c = img.at<cv::Vec3b>(
-            cvRound(s.camera.fy_px * q.y() / q.z() + s.camera.cy_px),
-            cvRound(s.camera.fx_px * q.x() / q.z() + s.camera.cx_px));
+        const cv::Vec3b c =
+            img.at<cv::Vec3b>(cvRound(s.camera.fy_px * q.y() / q.z() + s.camera.cy_px),
+                              cvRound(s.camera.fx_px * q.x() / q.z() + s.camera.cx_px));
         const bool red = c[2] > c[1] + 25 && c[2] > c[0] + 25;
         EXPECT_EQ(red, on_bar) << "valve " << k << " along " << along << " on_bar " << on_bar;
       }
@@ -81,7 +82,8 @@ TEST_F(RendererTest, CrossBarIsDrawnAtItsAngle) {
 TEST_F(RendererTest, SameSceneSamePixels) {
   const Scenario& s = *scenario_;
   Rng rng(3, "renderer_test");
-  const SceneState scene = SceneForCamera(s, RandomCameraPose(s, rng, 0.8, 2.5, 35), {0.3, 1.0, 2.0, 2.5});
+  const SceneState scene =
+      SceneForCamera(s, RandomCameraPose(s, rng, 0.8, 2.5, 35), {0.3, 1.0, 2.0, 2.5});
   const cv::Mat a = renderer_->Render(scene).clone();
   renderer_->Render(SceneForCamera(s, Frontal(2.0), {}));  // something else in between
   const cv::Mat b = renderer_->Render(scene).clone();
