@@ -1,8 +1,11 @@
 #include "vision/gl_context.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/glext.h>
+// GL/osmesa.h first: it includes GL/gl.h, which GL/glext.h needs.
+// clang-format off
 #include <GL/osmesa.h>
+#include <GL/glext.h>
+// clang-format on
 
 #include <cstdlib>
 #include <stdexcept>
@@ -21,21 +24,13 @@ GlContext::GlContext(int width_px, int height_px, int render_threads)
   // llvmpipe (not softpipe, ~20x slower) with a pinned thread count.
   ::setenv("GALLIUM_DRIVER", "llvmpipe", 0);
   ::setenv("LP_NUM_THREADS", std::to_string(render_threads).c_str(), 1);
-  const int attribs[] = {OSMESA_FORMAT,
-                         OSMESA_BGRA,
-                         OSMESA_DEPTH_BITS,
-                         24,
-                         OSMESA_STENCIL_BITS,
-                         0,
-                         OSMESA_ACCUM_BITS,
-                         0,
-                         OSMESA_PROFILE,
-                         OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION,
-                         3,
-                         OSMESA_CONTEXT_MINOR_VERSION,
-                         3,
-                         0};
+  // Attribute, value pairs.
+  // clang-format off
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_BGRA, OSMESA_DEPTH_BITS, 24,
+                         OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
+                         OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  // clang-format on
   impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!impl_->context) {
     throw std::runtime_error(

@@ -1,8 +1,11 @@
 #include "vision/renderer.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/glext.h>
+// GL/osmesa.h first: it includes GL/gl.h, which GL/glext.h needs.
+// clang-format off
 #include <GL/osmesa.h>
+#include <GL/glext.h>
+// clang-format on
 
 #include <algorithm>
 #include <cmath>
