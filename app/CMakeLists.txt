@@ -2,8 +2,8 @@
 file(GLOB VALVESIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM VALVESIM_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(valvesim_app STATIC ${VALVESIM_APP_SOURCES})
-# camera.avi (app/camera_video.hpp): OpenCV's video I/O, for the app only (the installed
-# libraries do not need it).
+# camera.avi (app/camera_video.hpp) is read back with OpenCV's video I/O, for the app only (the
+# installed libraries do not need it).
 find_package(OpenCV REQUIRED COMPONENTS videoio)
 target_link_libraries(valvesim_app PUBLIC valvesim_core valvesim_scenarios valvesim_sim
                       valvesim_vision opencv_videoio nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -1,16 +1,16 @@
 #pragma once
-// camera.avi (output.video): the run's camera frames as an MJPEG AVI, written with OpenCV's own
-// encoder and container (cv::CAP_OPENCV_MJPEG: no FFmpeg or GStreamer, the same bytes for the
-// same frames). Like every output it appears whole or not at all: the frames go to a hidden
-// temporary beside the destination (scenarios/output_files.hpp, with ".avi" appended, which
-// OpenCV's writer needs) that Commit() closes, reads back, syncs and renames into place; one
-// never committed is removed. OpenCV 4.6's encoder drops the last word of a frame whose entropy
-// code ends on a 32-bit boundary (about one frame in 32; fixed in OpenCV 4.9): decoders warn
-// and that frame's bottom-right corner is off.
+// camera.avi (output.video): the run's camera frames as an MJPEG AVI (app/mjpeg_avi.hpp), each
+// frame a JPEG of quality 75 from cv::imencode, so the same frames give the same bytes. Like
+// every output it appears whole or not at all: the frames go to a hidden temporary beside the
+// destination (scenarios/output_files.hpp) that Commit() completes, reads back, and renames
+// into place; one never committed is removed.
 #include <cstdint>
 #include <filesystem>
 #include <opencv2/core/mat.hpp>
-#include <opencv2/videoio.hpp>
+#include <optional>
+#include <vector>
+
+#include "app/mjpeg_avi.hpp"
 
 namespace valvesim {
 
@@ -18,26 +18,27 @@ class CameraVideo {
  public:
   /// frame_size_px: width x height of every frame; rate_hz: the playback rate (the camera's,
   /// so the video plays in simulated real time). Throws OutputError when the temporary
-  /// cannot be opened.
+  /// cannot be created.
   CameraVideo(std::filesystem::path destination, cv::Size frame_size_px, double rate_hz);
   ~CameraVideo();
   CameraVideo(const CameraVideo&) = delete;
   CameraVideo& operator=(const CameraVideo&) = delete;
 
-  /// Appends one BGR 8-bit frame of frame_size_px (checked: aborts otherwise).
+  /// Appends one BGR 8-bit frame of frame_size_px (checked: aborts otherwise). Throws
+  /// OutputError when the write fails (a full disk) or the video would pass 2 GiB.
   void Write(const cv::Mat& frame_bgr);
   std::int64_t frames() const { return frames_; }
 
-  /// Closes the container and makes it visible at the destination. Throws OutputError when
-  /// what was written does not read back with every frame (a full disk) or cannot be synced
-  /// or renamed.
+  /// Completes the file and makes it visible at the destination. Throws OutputError when it
+  /// cannot be written, synced or renamed, or does not read back with every frame.
   void Commit();
 
  private:
   std::filesystem::path destination_;
   std::filesystem::path temporary_;
   cv::Size frame_size_px_;
-  cv::VideoWriter writer_;
+  std::optional<MjpegAviFile> file_;
+  std::vector<unsigned char> jpeg_;  // the last frame encoded, its capacity reused
   std::int64_t frames_ = 0;
   bool committed_ = false;
 };

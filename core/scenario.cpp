@@ -15,7 +15,7 @@ namespace {
 constexpr double kMaxRenderedPixels = 1e6 * 640.0 * 480.0;
 // ... and 10,000 saved PNG frames (about 0.5 kB to 1 MB each at 640 x 480).
 constexpr double kMaxSavedFrames = 1e4;
-// ... and videos of 18,000 frames (30 min at 10 Hz; ~90 kB a 640 x 480 MJPEG frame: 1.7 GB).
+// ... and videos of 18,000 frames (30 min at 10 Hz; ~43 kB a 640 x 480 MJPEG frame: 0.8 GB).
 constexpr double kMaxVideoFrames = 18000.0;
 
 class Rules {

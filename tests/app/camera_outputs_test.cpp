@@ -1,6 +1,7 @@
 // The run's camera outputs (app/camera_outputs.hpp, app/camera_video.hpp): camera.avi read back
-// with OpenCV's own MJPEG reader, the saved frames named by their time and drawn like the
-// video's, the same bytes for the same seed, and a video never committed leaving nothing.
+// with OpenCV's own MJPEG reader and with FFmpeg's, every frame a whole JPEG that decodes without
+// a warning, the saved frames named by their time and drawn like the video's, the same bytes for
+// the same seed, and a video never committed leaving nothing.
 #include "app/camera_outputs.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "avi_chunks.hpp"
 #include "scenarios/output_files.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "synthetic_demos.hpp"
@@ -76,6 +78,61 @@ TEST_F(CameraOutputsRun, TheVideoHoldsEveryCameraFrameAtTheCameraRate) {
   EXPECT_EQ(decoded, 30);
 }
 
+// Each '00dc' chunk is one whole JPEG (SOI ... EOI) of the camera's size; libjpeg decodes every
+// one, through cv::imdecode and through both readers, without a word on stderr (a truncated
+// frame prints "Corrupt JPEG data: premature end of data segment").
+TEST_F(CameraOutputsRun, EveryFrameIsAWholeJpegThatDecodesWithoutWarnings) {
+  const std::string file = ReadFile(Out("camera.avi"));
+  const auto avi = testing::ParseAvi(file);
+  EXPECT_EQ(avi.riff_bytes + 8, file.size());
+  EXPECT_EQ(avi.total_frames, 30u);
+  EXPECT_EQ(avi.rate, 10u);
+  EXPECT_EQ(avi.scale, 1u);
+  ASSERT_EQ(avi.chunks.size(), 30u);
+  ASSERT_EQ(avi.index.size(), 30u);
+  ::testing::internal::CaptureStderr();
+  for (std::size_t k = 0; k < avi.chunks.size(); ++k) {
+    const auto* data = reinterpret_cast<const unsigned char*>(file.data()) + avi.chunks[k].data_at;
+    const std::size_t bytes = avi.chunks[k].bytes;
+    ASSERT_GT(bytes, 4u);
+    EXPECT_EQ(avi.index[k].bytes, bytes);
+    EXPECT_EQ(data[0], 0xFF);
+    EXPECT_EQ(data[1], 0xD8);
+    EXPECT_EQ(data[bytes - 2], 0xFF) << "frame " << k;
+    EXPECT_EQ(data[bytes - 1], 0xD9) << "frame " << k;
+    const cv::Mat frame =
+        cv::imdecode(cv::Mat(1, static_cast<int>(bytes), CV_8U, const_cast<unsigned char*>(data)),
+                     cv::IMREAD_COLOR);
+    EXPECT_EQ(frame.size(), cv::Size(640, 480)) << "frame " << k;
+  }
+  int read = 0;
+  for (const int backend : {cv::CAP_OPENCV_MJPEG, cv::CAP_FFMPEG}) {
+    cv::VideoCapture video(Out("camera.avi").string(), backend);
+    for (cv::Mat frame; video.read(frame);) ++read;
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_TRUE(read == 30 || read == 60) << read;  // FFmpeg's reader is optional in OpenCV
+}
+
+// A player's reader (OpenCV's FFmpeg backend, when OpenCV has it) sees what OpenCV's own does,
+// but for its own JPEG decoder and colour conversion (2.4 to 2.7 grey levels on average).
+TEST_F(CameraOutputsRun, FfmpegReadsTheSameFramesCountSizeAndRate) {
+  cv::VideoCapture video(Out("camera.avi").string(), cv::CAP_FFMPEG);
+  if (!video.isOpened()) GTEST_SKIP() << "this OpenCV has no FFmpeg backend";
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), 30.0);
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_WIDTH), 640.0);
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_HEIGHT), 480.0);
+  EXPECT_NEAR(video.get(cv::CAP_PROP_FPS), 10.0, 1e-9);
+  cv::VideoCapture own(Out("camera.avi").string(), cv::CAP_OPENCV_MJPEG);
+  int frames = 0;
+  for (cv::Mat a, b; video.read(a) && own.read(b); ++frames) {
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_LT(cv::norm(a, b, cv::NORM_L1) / static_cast<double>(a.total() * 3), 4.0)
+        << "frame " << frames;
+  }
+  EXPECT_EQ(frames, 30);
+}
+
 TEST_F(CameraOutputsRun, SavedFramesAreNamedByTheirTimeAndDrawnAsInTheVideo) {
   for (const char* name :
        {"frame_000000_t0.001s.png", "frame_000010_t1.001s.png", "frame_000020_t2.001s.png"}) {
@@ -84,13 +141,14 @@ TEST_F(CameraOutputsRun, SavedFramesAreNamedByTheirTimeAndDrawnAsInTheVideo) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(Out("frames")),
                           std::filesystem::directory_iterator()),
             3);
-  // Video frame 20 is saved frame 20 but for the JPEG's loss.
+  // Video frame 20 is saved frame 20 but for the JPEG's loss (quality 75, chroma at half
+  // resolution: 4 grey levels on average, the image noise the most of it).
   const cv::Mat saved = cv::imread((Out("frames") / "frame_000020_t2.001s.png").string());
   cv::VideoCapture video(Out("camera.avi").string(), cv::CAP_OPENCV_MJPEG);
   cv::Mat frame;
   for (int k = 0; k <= 20; ++k) ASSERT_TRUE(video.read(frame));
   ASSERT_EQ(frame.size(), saved.size());
-  EXPECT_LT(cv::norm(frame, saved, cv::NORM_L1) / static_cast<double>(saved.total() * 3), 3.0);
+  EXPECT_LT(cv::norm(frame, saved, cv::NORM_L1) / static_cast<double>(saved.total() * 3), 5.0);
 }
 
 TEST_F(CameraOutputsRun, TheSameSeedWritesTheSameVideoBytes) {

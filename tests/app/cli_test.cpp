@@ -223,5 +223,28 @@ TEST(Cli, RunThatCannotWriteItsOutputsExitsTwoAndPublishesNothing) {
             0);
 }
 
+// The same for the video, which is written while the run goes: its first write past the limit
+// (a 1 MB file size limit, 3 s of 10 Hz frames of ~48 kB) stops the run.
+TEST(Cli, RunWhoseVideoCannotBeWrittenExitsTwoAndPublishesNothing) {
+  TempDir dir;
+  const std::string cmd = "sh -c 'ulimit -f 2000; " + std::string(VALVESIM_CLI) + " run " +
+                          (testing::SourceDir() / "scenarios" / "nominal.json").string() +
+                          " --set sim/duration_s=3 --set output/video=true --no-progress -o " +
+                          (dir / "out").string() + "' 2>&1";
+  Result r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("valvesim: output error: cannot write "));
+  EXPECT_THAT(r.output, HasSubstr("camera.avi: File too large"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
+                          std::filesystem::directory_iterator()),
+            0);
+}
+
 }  // namespace
 }  // namespace valvesim
