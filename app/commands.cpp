@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/atomic_file.hpp"
+#include "app/bag_export.hpp"
 #include "app/camera_outputs.hpp"
 #include "app/episodes.hpp"
 #include "app/input_checks.hpp"
@@ -124,6 +125,20 @@ void WriteModelOutputs(const fs::path& dir, const DmpModel& model, const ModelSo
   }
 }
 
+// --bag FILE is written beside the output folder, never in it (the folder is replaced as a
+// whole) nor over the scenario.
+void CheckBagOutside(const fs::path& bag, const fs::path& out_dir, const fs::path& scenario) {
+  const fs::path folder = fs::weakly_canonical(fs::absolute(out_dir));
+  const fs::path parent = fs::weakly_canonical(fs::absolute(bag)).parent_path();
+  const auto [end, _] = std::mismatch(folder.begin(), folder.end(), parent.begin(), parent.end());
+  if (end == folder.end()) {
+    throw UsageError("--bag: " + bag.string() + " is inside the output folder " + out_dir.string() +
+                     ", which is replaced as a whole; write it elsewhere");
+  }
+  CheckOutputFile(bag, "the bag (--bag)");
+  CheckNotAnInput(bag, {scenario});
+}
+
 Json VisionTimingJson(const RenderedPerception* perception) {
   Json j = Json::object();
   if (!perception) return j;
@@ -138,10 +153,10 @@ Json VisionTimingJson(const RenderedPerception* perception) {
 }
 
 // Runs the simulation to its end, with the progress line on a terminal; the camera's frames to
-// `camera_outputs` (when there is a rendered camera).
+// `camera_outputs` and `bag` (when there is a rendered camera; bag may be null).
 void StepToTheEnd(Simulation* sim, const Scenario& scenario, const DmpModel* model,
-                  RenderedPerception* camera, CameraOutputs* camera_outputs, bool show_progress,
-                  WallClock* clock) {
+                  RenderedPerception* camera, CameraOutputs* camera_outputs, BagExport* bag,
+                  bool show_progress, WallClock* clock) {
   const std::int64_t report_every =
       std::max<std::int64_t>(1, std::llround(1.0 / scenario.sim.physics_dt_s));
   const double expected_s = ExpectedEpisodeSeconds(scenario, model);
@@ -151,6 +166,7 @@ void StepToTheEnd(Simulation* sim, const Scenario& scenario, const DmpModel* mod
     more = sim->Step();
     const char* phase = PhaseLabel(sim->last_command(), model == nullptr);
     if (camera) camera_outputs->AfterStep(camera, sim->time_s(), phase);
+    if (camera && bag) bag->AfterStep(camera, sim->time_s());
     ThrowIfInterrupted();
     if (more && show_progress && sim->step_index() % report_every == 0) {
       const std::string line = ProgressLine(sim->time_s(), expected_s, scenario.sim.duration_s,
@@ -180,6 +196,7 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
                       {.demonstrations = !passive, .camera = RendersCamera(scenario)});
   if (RendersCamera(scenario)) CheckRenderingAvailable(scenario);
   // The outputs go to a staging folder, published as a whole at the end.
+  if (!options.bag.empty()) CheckBagOutside(options.bag, options.out_dir, file);
   StagedFolder folder(options.out_dir, IsRunOutputName);
   const fs::path& dir = folder.path();
 
@@ -197,13 +214,16 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   auto* camera = dynamic_cast<RenderedPerception*>(perception.get());
   CameraOutputs camera_outputs(scenario, dir);
   camera_outputs.MeasureWith(&clock);
+  std::optional<BagExport> bag;
+  if (!options.bag.empty()) bag.emplace(options.bag, scenario, &recorder);
+  RunObserver* observer = bag ? static_cast<RunObserver*>(&*bag) : &recorder;
   const EpisodeSpec episode{
       .mode = passive ? EpisodeSpec::Mode::kPassive : EpisodeSpec::Mode::kReproduce,
       .model = model ? &*model : nullptr};
   Simulation sim(scenario, episode,
-                 {.observer = &recorder, .clock = &clock, .perception = perception.get()});
+                 {.observer = observer, .clock = &clock, .perception = perception.get()});
   const double t_loop = clock.Seconds();
-  StepToTheEnd(&sim, scenario, episode.model, camera, &camera_outputs,
+  StepToTheEnd(&sim, scenario, episode.model, camera, &camera_outputs, bag ? &*bag : nullptr,
                options.progress && ::isatty(STDERR_FILENO), &clock);
   const RunSummary& summary = sim.summary();
 
@@ -226,12 +246,14 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   // Every file into the staging folder, then the folder into place in one rename.
   recorder.Commit();
   camera_outputs.Commit();
+  if (bag) bag->Finish();
   if (model) WriteModelOutputs(dir, *model, source);
   WriteFileAtomic(dir / "scenario.resolved.json", ScenarioToJson(scenario).dump(2) + "\n");
   WriteFileAtomic(dir / "metrics.json", metrics.dump(2) + "\n");
   WriteFileAtomic(dir / "timing.json", timing_json.dump(2) + "\n");
   ThrowIfInterrupted();
   folder.Publish();
+  if (bag) bag->Publish();
   PrintSummary(summary, timing, options.out_dir, out);
   return summary.success ? kExitSuccess : kExitTaskFailed;
 }

@@ -47,6 +47,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   bool progress = true;         // on stderr, only when it is a terminal
   std::filesystem::path model;  // a saved model to reproduce (sets dmp.model)
+  std::filesystem::path bag;    // also the run as a ROS bag (app/bag_export.hpp); empty: none
 };
 
 /// Learns (from the scenario's demonstration files, or from demonstrations the pilot records

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 
+#include "app/bag_commands.hpp"
 #include "app/commands.hpp"
 #include "app/detect_command.hpp"
 #include "app/input_checks.hpp"
@@ -35,6 +36,8 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("!--no-progress", run.progress, "No progress line on stderr");
   run_cmd->add_option("--model", run.model,
                       "Reproduce this saved model (valvesim learn) instead of learning");
+  run_cmd->add_option("--bag", run.bag,
+                      "Also write the run as a ROS bag FILE (/tf, poses, joints, camera, events)");
   run_cmd
       ->add_option("--mode", run.mode,
                    "reproduce: learn (or load) the DMP and run the intervention; passive: no "
@@ -91,6 +94,14 @@ int main(int argc, char** argv) {
   auto* learn_cmd = AddLearnSubcommand(&app, &learn_opts);
   RolloutOptions rollout_opts;
   auto* rollout_cmd = AddRolloutSubcommand(&app, &rollout_opts);
+  DemosFromBagOptions bag_demos;
+  auto* bag_demos_cmd = app.add_subcommand(
+      "demos-from-bag", "Demonstration CSVs from ROS bags (the pose of E in V on a topic)");
+  bag_demos_cmd->add_option("bags", bag_demos.bags, "Bag files, one demonstration each")
+      ->required();
+  bag_demos_cmd->add_option("--topic", bag_demos.topic, "geometry_msgs/PoseStamped topic, frame V")
+      ->capture_default_str();
+  bag_demos_cmd->add_option("-o,--out", bag_demos.out_dir, "Output folder")->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -119,6 +130,7 @@ int main(int argc, char** argv) {
     if (*template_cmd) rc = TemplateCommand(template_opts, std::cout);
     if (*render_cmd) rc = RenderCommand(render_opts, std::cout);
     if (*detect_cmd) rc = DetectCommand(detect_opts, std::cout);
+    if (*bag_demos_cmd) rc = DemosFromBagCommand(bag_demos, std::cout);
     // A signal that arrived while the outputs were being published: they are complete, but
     // the command was asked to stop.
     if (const int sig = InterruptSignal(); sig != 0) {

@@ -246,5 +246,28 @@ TEST(Cli, RunWhoseVideoCannotBeWrittenExitsTwoAndPublishesNothing) {
             0);
 }
 
+// The same for a bag, written while the run goes (0.92 MB a camera frame; a 10 MB limit).
+TEST(Cli, RunWhoseBagCannotBeWrittenExitsTwoAndPublishesNothing) {
+  TempDir dir;
+  const std::string cmd = "sh -c 'ulimit -f 20000; " + std::string(VALVESIM_CLI) + " run " +
+                          (testing::SourceDir() / "scenarios" / "nominal.json").string() +
+                          " --set sim/duration_s=3 --no-progress -o " + (dir / "out").string() +
+                          " --bag " + (dir / "run.bag").string() + "' 2>&1";
+  Result r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("valvesim: output error: cannot write "));
+  EXPECT_THAT(r.output, HasSubstr("run.bag: Error writing to file"));
+  EXPECT_THAT(r.output, HasSubstr("File too large"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
+                          std::filesystem::directory_iterator()),
+            0);
+}
+
 }  // namespace
 }  // namespace valvesim
