@@ -1,7 +1,8 @@
 // run --bag (app/bag_export.hpp) read back with python3-rosbag, ROS's own reader: the topics,
 // their types and counts, and their values against trajectory.csv and events.jsonl; the same
 // bytes for the same seed; demos-from-bag (app/bag_commands.hpp) on that bag gives the
-// trajectory's pose of E in V; bad bags and topics are usage errors that write nothing.
+// trajectory's pose of E in V; bags of the shipped demonstrations learn their CSVs' model; bad
+// bags and topics are usage errors that write nothing.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -13,6 +14,9 @@
 
 #include "app/bag_commands.hpp"
 #include "app/commands.hpp"
+#include "app/rosbag/bag_io.hpp"
+#include "core/dmp.hpp"
+#include "core/frames.hpp"
 #include "scenarios/demonstration_io.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "synthetic_demos.hpp"
@@ -229,6 +233,57 @@ TEST(BagExport, ABagInsideTheOutputFolderIsAUsageError) {
     EXPECT_THAT(e.what(), HasSubstr("is inside the output folder"));
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+// A lab's teleoperation recorded in bags (E in V on a PoseStamped topic of its own): the shipped
+// demonstrations written so, demos-from-bag gives back demonstrations that learn the model their
+// CSVs learn (the angles through quaternions and back: equal to round-off).
+TEST(BagDemonstrations, BagsOfTheShippedDemonstrationsLearnTheModelTheirCsvsLearn) {
+  TempDir dir;
+  std::vector<Demonstration> from_csv, from_bag;
+  DemosFromBagOptions options;
+  options.topic = "/teleop/ee_in_valve";
+  options.out_dir = dir / "demos";
+  for (int k = 0; k < 5; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "demo_%02d.csv", k);
+    const Demonstration d = ReadDemonstrationCsv(testing::SourceDir() / "scenarios/demos" / name);
+    from_csv.push_back(d);
+    const auto bag_file = dir / (std::string(name) + ".bag");
+    bag::Writer writer(bag_file.string());
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const Eigen::Quaterniond q(RotationFromRpy(d.rpy_VE_rad[i]));
+      const Vec3& p = d.p_VE_V_m[i];
+      writer.Pose(options.topic, d.t_s[i],
+                  {.parent = "V",
+                   .child = "E",
+                   .p_m = {p.x(), p.y(), p.z()},
+                   .q_xyzw = {q.x(), q.y(), q.z(), q.w()}});
+    }
+    writer.Close();
+    options.bags.push_back(bag_file);
+  }
+  std::ostringstream out;
+  ASSERT_EQ(DemosFromBagCommand(options, out), kExitSuccess) << out.str();
+  for (int k = 0; k < 5; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "demo_%02d.csv", k);
+    from_bag.push_back(ReadDemonstrationCsv(dir / "demos" / name));
+    ASSERT_EQ(from_bag.back().size(), from_csv[k].size()) << name;
+  }
+  const DmpParams params = Scenario{}.dmp;
+  const DmpModel a = LearnDmp(from_csv, params);
+  const DmpModel b = LearnDmp(from_bag, params);
+  EXPECT_DOUBLE_EQ(a.duration_s, b.duration_s);
+  EXPECT_LT((a.start - b.start).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((a.goal - b.goal).cwiseAbs().maxCoeff(), 1e-9);
+  ASSERT_EQ(a.attractors.size(), b.attractors.size());
+  for (std::size_t i = 0; i < a.attractors.size(); ++i) {
+    EXPECT_LT((a.attractors[i] - b.attractors[i]).cwiseAbs().maxCoeff(), 1e-7) << i;
+    EXPECT_LT((a.stiffness[i] - b.stiffness[i]).cwiseAbs().maxCoeff(),
+              1e-7 * a.stiffness[i].cwiseAbs().maxCoeff())
+        << i;
+  }
 }
 
 }  // namespace
