@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "app/rosbag/bag_io.hpp"
+#include "core/ekf_slam.hpp"
 #include "core/frames.hpp"
 #include "scenarios/output_files.hpp"
 
@@ -18,13 +20,28 @@ namespace {
 
 // The trajectory columns the bag is made of, in this order (OnColumns finds each).
 constexpr const char* kColumns[] = {
-    "t_s",         "x_WB_m",         "y_WB_m",          "z_WB_m",
-    "roll_WB_rad", "pitch_WB_rad",   "yaw_WB_rad",      "x_WB_est_m",
-    "y_WB_est_m",  "z_WB_est_m",     "yaw_WB_est_rad",  "x_VE_V_m",
-    "y_VE_V_m",    "z_VE_V_m",       "roll_VE_rad",     "pitch_VE_rad",
-    "yaw_VE_rad",  "q_slew_rad",     "q_elevation_rad", "q_elbow_rad",
-    "q_roll_rad",  "valve_angle_rad"};
-enum Column { kT, kPoseWB = 1, kPoseWBEst = 7, kPoseVE = 11, kJoints = 17, kValveAngle = 21 };
+    "t_s",          "x_WB_m",          "y_WB_m",           "z_WB_m",
+    "roll_WB_rad",  "pitch_WB_rad",    "yaw_WB_rad",       "x_WB_est_m",
+    "y_WB_est_m",   "z_WB_est_m",      "yaw_WB_est_rad",   "x_VE_V_m",
+    "y_VE_V_m",     "z_VE_V_m",        "roll_VE_rad",      "pitch_VE_rad",
+    "yaw_VE_rad",   "q_slew_rad",      "q_elevation_rad",  "q_elbow_rad",
+    "q_roll_rad",   "valve_angle_rad", "x_VE_V_des_m",     "y_VE_V_des_m",
+    "z_VE_V_des_m", "roll_VE_des_rad", "pitch_VE_des_rad", "yaw_VE_des_rad",
+    "x_WP_est_m",   "y_WP_est_m",      "z_WP_est_m",       "heading_WP_est_rad"};
+enum Column {
+  kT,
+  kPoseWB = 1,
+  kPoseWBEst = 7,
+  kPoseVE = 11,
+  kJoints = 17,
+  kValveAngle = 21,
+  kPoseVEDes = 22,
+  kPanelEst = 28,
+};
+
+bool AllFinite(const double* v, int n) {
+  return std::all_of(v, v + n, [](double x) { return std::isfinite(x); });
+}
 
 bag::Transform TransformOf(const char* parent, const char* child, const Pose3& X) {
   const Eigen::Quaterniond q(X.rotation());
@@ -80,6 +97,17 @@ void BagExport::OnColumns(const std::vector<std::string>& columns) {
     }
     column_.push_back(static_cast<int>(it - columns.begin()));
   }
+  // The thrusters' columns, whatever the vehicle's thrusters are named: thrust_<name>_N.
+  thrust_column_.clear();
+  thruster_names_.clear();
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const std::string& c = columns[k];
+    if (c.size() > 9 && c.rfind("thrust_", 0) == 0 && c.compare(c.size() - 2, 2, "_N") == 0) {
+      thrust_column_.push_back(static_cast<int>(k));
+      thruster_names_.push_back(c.substr(7, c.size() - 9));
+    }
+  }
+  thrust_N_.resize(thrust_column_.size());
   if (next_) next_->OnColumns(columns);
 }
 
@@ -102,6 +130,17 @@ void BagExport::OnRow(std::span<const double> row) {
     writer_->Pose("/end_effector/pose", t_s, TransformOf("V", "E", X_VE));
     writer_->Joints("/joint_states", t_s, {"slew", "elevation", "elbow", "roll"},
                     {v[kJoints], v[kJoints + 1], v[kJoints + 2], v[kJoints + 3]});
+    if (AllFinite(v + kPoseVEDes, 6)) {  // while the reach has a desired pose
+      writer_->Pose("/end_effector/pose_desired", t_s,
+                    TransformOf("V", "E_desired", PoseFromRow({v + kPoseVEDes, 6})));
+    }
+    if (AllFinite(v + kPanelEst, 4)) {  // once navigation has the panel landmark
+      const Pose3 X_WP_est = MakePose(PanelRotation(v[kPanelEst + 3]),
+                                      Vec3(v[kPanelEst], v[kPanelEst + 1], v[kPanelEst + 2]));
+      writer_->Pose("/panel/pose_est", t_s, TransformOf("W", "P", X_WP_est));
+    }
+    for (std::size_t k = 0; k < thrust_column_.size(); ++k) thrust_N_[k] = row[thrust_column_[k]];
+    writer_->Efforts("/thrusters", t_s, thruster_names_, thrust_N_);
   } catch (const bag::BagError& e) {
     Fail(e.what());
   }

@@ -9,6 +9,12 @@
 //                        (position and yaw; roll and pitch are measured, shown as 0)
 //   /end_effector/pose   geometry_msgs/PoseStamped, frame V: X_VE, true (a demonstration's pose)
 //   /joint_states        sensor_msgs/JointState: slew, elevation, elbow, roll (rad)
+//   /end_effector/pose_desired  geometry_msgs/PoseStamped, frame V: the DMP's desired X_VE
+//                        (rows of the reach only)
+//   /panel/pose_est      geometry_msgs/PoseStamped, frame W: the panel landmark X_WP as
+//                        navigation estimates it from the detections (once it exists)
+//   /thrusters           sensor_msgs/JointState, efforts only: each thruster's thrust (N),
+//                        named as in vehicle.thrusters
 //   /events              std_msgs/String: each event as its events.jsonl line
 // and, after every step that took a rendered frame (AfterStep), /camera/image_raw (bgr8, frame
 // C) and /camera/camera_info. Like every output the bag appears whole or not at all: it is
@@ -57,7 +63,10 @@ class BagExport final : public RunObserver {
   const Scenario& scenario_;
   RunObserver* next_;
   std::unique_ptr<bag::Writer> writer_;
-  std::vector<int> column_;  // index in the row of each field read, in kColumns' order
+  std::vector<int> column_;         // index in the row of each field read, in kColumns' order
+  std::vector<int> thrust_column_;  // index of each thrust_<name>_N column
+  std::vector<std::string> thruster_names_;  // ... and its <name>
+  std::vector<double> thrust_N_;             // one row's thrusts (reused)
   std::int64_t frames_seen_ = 0;
   bool published_ = false;
 };

@@ -97,6 +97,15 @@ void Writer::Joints(const std::string& topic, double t_s, const std::vector<std:
   impl_->Write(topic, t_s, message);
 }
 
+void Writer::Efforts(const std::string& topic, double t_s, const std::vector<std::string>& names,
+                     const std::vector<double>& effort) {
+  sensor_msgs::JointState message;
+  message.header.stamp = Stamp(t_s);
+  message.name = names;
+  message.effort = effort;
+  impl_->Write(topic, t_s, message);
+}
+
 void Writer::Camera(const std::string& topic, double t_s, const std::string& frame_id,
                     const CameraIntrinsics& k, const std::uint8_t* bgr, std::size_t step_bytes) {
   sensor_msgs::Image image;

@@ -50,6 +50,9 @@ class Writer {
   /// sensor_msgs/JointState: positions in rad.
   void Joints(const std::string& topic, double t_s, const std::vector<std::string>& names,
               const std::vector<double>& q_rad);
+  /// sensor_msgs/JointState with efforts only (e.g. thrusts in N), no positions.
+  void Efforts(const std::string& topic, double t_s, const std::vector<std::string>& names,
+               const std::vector<double>& effort);
   /// sensor_msgs/Image "bgr8" and its sensor_msgs/CameraInfo (pinhole, no distortion) on
   /// `topic` + "/image_raw" and `topic` + "/camera_info". `bgr` holds height x step bytes.
   void Camera(const std::string& topic, double t_s, const std::string& frame_id,

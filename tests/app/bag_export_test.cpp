@@ -39,7 +39,10 @@ def pose(m): return [m.header.stamp.to_sec(), m.header.frame_id, m.pose.position
                      m.pose.position.y, m.pose.position.z, m.pose.orientation.x,
                      m.pose.orientation.y, m.pose.orientation.z, m.pose.orientation.w]
 for topic, m, t in bag.read_messages():
-    if topic in ("/vehicle/pose", "/vehicle/pose_est", "/end_effector/pose"): v = pose(m)
+    if topic in ("/vehicle/pose", "/vehicle/pose_est", "/end_effector/pose",
+                 "/end_effector/pose_desired", "/panel/pose_est"): v = pose(m)
+    elif topic == "/thrusters": v = [m.header.stamp.to_sec(), list(m.name), list(m.effort),
+                                     len(m.position)]
     elif topic == "/tf": v = [[x.header.frame_id, x.child_frame_id] for x in m.transforms]
     elif topic == "/joint_states": v = [list(m.name), list(m.position)]
     elif topic == "/events": v = m.data
@@ -121,7 +124,18 @@ TEST_F(BagExportRun, HasEveryTopicOncePerLogRowAndCameraFrame) {
   EXPECT_EQ(topics.at("/joint_states"), Json({"sensor_msgs/JointState", rows}));
   EXPECT_EQ(topics.at("/camera/image_raw"), Json({"sensor_msgs/Image", 30}));
   EXPECT_EQ(topics.at("/camera/camera_info"), Json({"sensor_msgs/CameraInfo", 30}));
-  EXPECT_EQ(topics.size(), 8u);
+  EXPECT_EQ(topics.at("/thrusters"), Json({"sensor_msgs/JointState", rows}));
+  // The desired pose while the reach has one, the panel's estimate once navigation has it.
+  std::size_t desired = 0, panel = 0;
+  for (std::size_t k = 0; k < tr.rows.size(); ++k) {
+    desired += std::isfinite(tr.at(k, "x_VE_V_des_m"));
+    panel += std::isfinite(tr.at(k, "x_WP_est_m"));
+  }
+  ASSERT_GT(desired, 0u);
+  ASSERT_GT(panel, 0u);
+  EXPECT_EQ(topics.at("/end_effector/pose_desired"), Json({"geometry_msgs/PoseStamped", desired}));
+  EXPECT_EQ(topics.at("/panel/pose_est"), Json({"geometry_msgs/PoseStamped", panel}));
+  EXPECT_EQ(topics.size(), 11u);
   EXPECT_EQ(dump_->at("/tf").at(0),
             Json::parse(R"([["W", "B"], ["W", "P"], ["P", "V"], ["V", "E"], ["B", "C"]])"));
 }
@@ -146,7 +160,27 @@ TEST_F(BagExportRun, PosesAndJointsAreTheTrajectorysAtItsSimulatedTimes) {
     const Json& joints = dump_->at("/joint_states").at(k);
     EXPECT_EQ(joints[0], Json({"slew", "elevation", "elbow", "roll"}));
     EXPECT_DOUBLE_EQ(joints[1][2].get<double>(), tr.at(k, "q_elbow_rad"));
+    const Json& thrusters = dump_->at("/thrusters").at(k);
+    EXPECT_NEAR(thrusters[0].get<double>(), tr.at(k, "t_s"), 1e-9);
+    EXPECT_EQ(thrusters[1].size(), 5u);
+    EXPECT_EQ(thrusters[1][4], "sway");
+    EXPECT_DOUBLE_EQ(thrusters[2][4].get<double>(), tr.at(k, "thrust_sway_N"));
+    EXPECT_DOUBLE_EQ(thrusters[2][0].get<double>(), tr.at(k, "thrust_surge_port_N"));
+    EXPECT_EQ(thrusters[3], 0);  // efforts only
   }
+  // The desired pose on the rows that have one, in order.
+  std::size_t d = 0;
+  for (std::size_t k = 0; k < tr.rows.size(); ++k) {
+    if (!std::isfinite(tr.at(k, "x_VE_V_des_m"))) continue;
+    const Json& desired = dump_->at("/end_effector/pose_desired").at(d++);
+    EXPECT_NEAR(desired[0].get<double>(), tr.at(k, "t_s"), 1e-9);
+    EXPECT_EQ(desired[1], "V");
+    EXPECT_DOUBLE_EQ(desired[2].get<double>(), tr.at(k, "x_VE_V_des_m"));
+    EXPECT_DOUBLE_EQ(desired[4].get<double>(), tr.at(k, "z_VE_V_des_m"));
+  }
+  const Json& panel = dump_->at("/panel/pose_est").back();
+  EXPECT_EQ(panel[1], "W");
+  EXPECT_DOUBLE_EQ(panel[2].get<double>(), tr.rows.back()[tr.column.at("x_WP_est_m")]);
 }
 
 TEST_F(BagExportRun, CameraAndEventsAreTheRunsOwn) {
