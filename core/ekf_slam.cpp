@@ -405,12 +405,6 @@ double EkfSlam::NeesPosition(const Vec3& p_true) const {
   return Nees<3>(Vec3(p_true - p_WB_W()), cov_p_WB());
 }
 
-double EkfSlam::NeesVehicle(const Vec3& p_true, const Vec3& v_true) const {
-  Vec6 e;
-  e << p_true - p_WB_W(), v_true - v_WB_W();
-  return Nees<6>(e, Mat6(P_.block<6, 6>(0, 0)));
-}
-
 double EkfSlam::NeesLandmark(int id, const Vec3& p_WP_true, double heading_true) const {
   const std::optional<LandmarkEstimate> l = landmark(id);
   if (!l) Fail("NeesLandmark: no such landmark");

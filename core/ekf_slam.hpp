@@ -143,9 +143,8 @@ class EkfSlam {
   int landmark_offset(int landmark_id) const;
   std::optional<LandmarkEstimate> landmark(int landmark_id) const;
 
-  /// NEES of the vehicle position / position and velocity / a landmark against the truth.
+  /// NEES of the vehicle position / a landmark against the truth.
   double NeesPosition(const Vec3& p_WB_W_true) const;
-  double NeesVehicle(const Vec3& p_WB_W_true, const Vec3& v_WB_W_true) const;
   double NeesLandmark(int landmark_id, const Vec3& p_WP_W_true, double heading_true_rad) const;
 
   /// Squared Mahalanobis distance of the last gated innovation, and the gates in use.

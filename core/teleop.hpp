@@ -24,10 +24,6 @@ struct JoystickIncrement {
   double dyaw_rad = 0.0;
   double dpitch_rad = 0.0;
   double droll_rad = 0.0;
-
-  bool IsZero() const {
-    return dp_B_m.isZero(0.0) && dyaw_rad == 0.0 && dpitch_rad == 0.0 && droll_rad == 0.0;
-  }
 };
 
 class Teleop {
