@@ -19,8 +19,8 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result Cli(const std::string& args) {
-  const std::string cmd = std::string(VALVESIM_CLI) + " " + args + " 2>&1";
+// Runs a shell command line, its stdout and stderr captured.
+Result Shell(const std::string& cmd) {
   Result r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   char buf[4096];
@@ -29,6 +29,21 @@ Result Cli(const std::string& args) {
   const int status = ::pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+Result Cli(const std::string& args) {
+  return Shell(std::string(VALVESIM_CLI) + " " + args + " 2>&1");
+}
+
+// valvesim with a file size limit of `blocks` (ulimit -f): its writes past it fail as on a full
+// disk.
+Result CliWithFileSizeLimit(int blocks, const std::string& args) {
+  return Shell("sh -c 'ulimit -f " + std::to_string(blocks) + "; " + std::string(VALVESIM_CLI) +
+               " " + args + "' 2>&1");
+}
+
+bool IsEmpty(const std::filesystem::path& dir) {
+  return std::filesystem::directory_iterator(dir) == std::filesystem::directory_iterator();
 }
 
 TEST(Cli, HelpAndVersion) {
@@ -204,69 +219,42 @@ TEST(Cli, RunModeIsCheckedBeforeAnyWork) {
 // problem: exit 2, a message naming the file and the system's reason, nothing published.
 TEST(Cli, RunThatCannotWriteItsOutputsExitsTwoAndPublishesNothing) {
   TempDir dir;
-  const std::string cmd = "sh -c 'ulimit -f 64; " + std::string(VALVESIM_CLI) + " run " +
-                          (testing::SourceDir() / "scenarios" / "nominal.json").string() +
-                          " --set camera/mode=model --set sim/duration_s=30 --no-progress -o " +
-                          (dir / "out").string() + "' 2>&1";
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const Result r = CliWithFileSizeLimit(
+      64, "run " + (testing::SourceDir() / "scenarios" / "nominal.json").string() +
+              " --set camera/mode=model --set sim/duration_s=30 --no-progress -o " +
+              (dir / "out").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("valvesim: output error: cannot write "));
   EXPECT_THAT(r.output, HasSubstr("File too large"));
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
-                          std::filesystem::directory_iterator()),
-            0);
+  EXPECT_TRUE(IsEmpty(dir.path()));
 }
 
 // The same for the video, which is written while the run goes: its first write past the limit
 // (a 1 MB file size limit, 3 s of 10 Hz frames of ~48 kB) stops the run.
 TEST(Cli, RunWhoseVideoCannotBeWrittenExitsTwoAndPublishesNothing) {
   TempDir dir;
-  const std::string cmd = "sh -c 'ulimit -f 2000; " + std::string(VALVESIM_CLI) + " run " +
-                          (testing::SourceDir() / "scenarios" / "nominal.json").string() +
-                          " --set sim/duration_s=3 --set output/video=true --no-progress -o " +
-                          (dir / "out").string() + "' 2>&1";
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const Result r = CliWithFileSizeLimit(
+      2000, "run " + (testing::SourceDir() / "scenarios" / "nominal.json").string() +
+                " --set sim/duration_s=3 --set output/video=true --no-progress -o " +
+                (dir / "out").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("valvesim: output error: cannot write "));
   EXPECT_THAT(r.output, HasSubstr("camera.avi: File too large"));
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
-                          std::filesystem::directory_iterator()),
-            0);
+  EXPECT_TRUE(IsEmpty(dir.path()));
 }
 
 // The same for a bag, written while the run goes (0.92 MB a camera frame; a 10 MB limit).
 TEST(Cli, RunWhoseBagCannotBeWrittenExitsTwoAndPublishesNothing) {
   TempDir dir;
-  const std::string cmd = "sh -c 'ulimit -f 20000; " + std::string(VALVESIM_CLI) + " run " +
-                          (testing::SourceDir() / "scenarios" / "nominal.json").string() +
-                          " --set sim/duration_s=3 --no-progress -o " + (dir / "out").string() +
-                          " --bag " + (dir / "run.bag").string() + "' 2>&1";
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const Result r = CliWithFileSizeLimit(
+      20000, "run " + (testing::SourceDir() / "scenarios" / "nominal.json").string() +
+                 " --set sim/duration_s=3 --no-progress -o " + (dir / "out").string() + " --bag " +
+                 (dir / "run.bag").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("valvesim: output error: cannot write "));
   EXPECT_THAT(r.output, HasSubstr("run.bag: Error writing to file"));
   EXPECT_THAT(r.output, HasSubstr("File too large"));
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
-                          std::filesystem::directory_iterator()),
-            0);
+  EXPECT_TRUE(IsEmpty(dir.path()));
 }
 
 }  // namespace
