@@ -11,8 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/rosbag/bag_io.hpp"
-#include "core/ekf_slam.hpp"
 #include "core/frames.hpp"
+#include "core/navigator.hpp"
 #include "scenarios/output_files.hpp"
 
 namespace valvesim {

@@ -165,8 +165,9 @@ void StepToTheEnd(Simulation* sim, const Scenario& scenario, const DmpModel* mod
   for (bool more = true; more;) {
     more = sim->Step();
     const char* phase = PhaseLabel(sim->last_command(), model == nullptr);
-    if (camera) camera_outputs->AfterStep(camera, sim->time_s(), phase);
-    if (camera && bag) bag->AfterStep(camera, sim->time_s());
+    // A frame taken on this step is of the state at its record's time.
+    if (camera) camera_outputs->AfterStep(camera, sim->record().t_s, phase);
+    if (camera && bag) bag->AfterStep(camera, sim->record().t_s);
     ThrowIfInterrupted();
     if (more && show_progress && sim->step_index() % report_every == 0) {
       const std::string line = ProgressLine(sim->time_s(), expected_s, scenario.sim.duration_s,

@@ -79,7 +79,7 @@ int RenderCommand(const RenderOptions& options, std::ostream& out) {
     ThrowIfInterrupted();
     if (camera && camera->frames() != frames) {
       frames = camera->frames();
-      frame_t_s = sim.time_s();
+      frame_t_s = sim.record().t_s;  // the time of the state the frame is of
       frame_phase = PhaseLabel(sim.last_command(), false);
     }
   }

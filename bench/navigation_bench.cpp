@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "core/ekf_slam.hpp"
+#include "core/navigator.hpp"
 #include "sim/detection_model.hpp"
 #include "sim/sensors.hpp"
 

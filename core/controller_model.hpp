@@ -119,11 +119,14 @@ struct PilotParams {
   double damping_min = 0.6;  // hand damping ratio (< 1: small overshoots)
   double damping_max = 0.9;
   double hand_bandwidth_rad_s = 3.0;  // natural frequency of the hand
-  double via_spread_m = 0.10;         // the path's midpoint spreads over +-this across demos
-  double via_jitter_m = 0.008;        // random offset of each demo's midpoint in its slot
-  double via_outward_max_m = 0.02;    // midpoint pulled away from the panel by up to this
-  int path_slots = 5;                 // demonstrations the midpoints are spread over
-  double standoff_min_m = 0.035;      // pre-grasp distance in front of the cross-bar (-z_V)
+  // The path's midpoint spreads over +-this across demos. Half way to the valve the paths are
+  // about 60% as far apart as their midpoints: +-0.12 m keeps adjacent ones >= 3 cm apart there
+  // (the paper's Fig. 10; +-0.10 m gave 2.97-4.1 cm over seeds 1-3).
+  double via_spread_m = 0.12;
+  double via_jitter_m = 0.008;      // random offset of each demo's midpoint in its slot
+  double via_outward_max_m = 0.02;  // midpoint pulled away from the panel by up to this
+  int path_slots = 5;               // demonstrations the midpoints are spread over
+  double standoff_min_m = 0.035;    // pre-grasp distance in front of the cross-bar (-z_V)
   double standoff_max_m = 0.06;
   double pregrasp_error_m = 0.004;  // aim error at the pre-grasp (std, per axis)
   double roll_start_min = 0.3;      // fraction of the approach when jaws start turning

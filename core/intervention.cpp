@@ -112,7 +112,9 @@ void Intervention::Fail(std::string outcome, std::string reason, double t_s) {
   Enter(TaskPhase::kFailed, t_s);
 }
 
-const InterventionCommand& Intervention::Tick(const InterventionInputs& in, double dt_s) {
+const InterventionCommand& Intervention::Tick(const InterventionInputs& in, double dt_s,
+                                              const PilotView& pilot_view) {
+  pilot_view_ = pilot_view;
   cmd_.phase_changed = false;
   cmd_.has_controller = false;
   cmd_.has_desired = false;
@@ -253,7 +255,8 @@ void Intervention::ReachByDmp(const InterventionInputs& in, const Pose3& X_WV, d
 
 void Intervention::ReachByPilot(const InterventionInputs& in, const Pose3& X_WV) {
   const Mat3 R_BV = in.X_WB.linear().transpose() * X_WV.linear();
-  const JoystickIncrement increment = pilot_->Step(in.t_s, in.X_VE_seen.value_or(cmd_.X_VE), R_BV);
+  const JoystickIncrement increment =
+      pilot_->Step(in.t_s, pilot_view_.X_VE_seen.value_or(cmd_.X_VE), R_BV);
   teleop_->ApplyJoystick(increment, in.X_WB);
   StepController(in, teleop_->Request(in.X_WB, in.X_WB * X_BE(arm_, in.q)));
   const Vec3 reference =
@@ -273,7 +276,10 @@ void Intervention::ReachByPilot(const InterventionInputs& in, const Pose3& X_WV)
 void Intervention::StartGrasp(const InterventionInputs& in) {
   X_WB_hold_ = in.X_WB;
   hold_latched_ = true;
-  q_hold_ = cmd_.q_target;
+  // The pilot closes on the pose it saw and accepted, the arm's as it is: the teleop's target
+  // runs ahead of the servos, and going on to it would move the jaws while they close.
+  q_hold_ = mode_ == Mode::kDemonstrate ? in.q : cmd_.q_target;
+  cmd_.q_target = q_hold_;
   cmd_.gripper = GripperCommand::kClose;
   grasp_offset_sum_m_ = Vec3::Zero();
   grasp_angle_sum_rad_ = 0.0;
@@ -285,7 +291,7 @@ void Intervention::Grasp(const InterventionInputs& in) {
   // Keep servoing E onto the grasp pose (X_VE = I) while the jaws close: the vehicle keeps
   // moving a little, and freezing the joints would let E drift off the bar. Position only: an
   // approach re-alignment now would swing the arm to another configuration under the jaws.
-  if (in.X_WV) {
+  if (in.X_WV && mode_ == Mode::kReproduce) {
     StepController(in, {.X_BE = in.X_WB.inverse() * *in.X_WV, .align_approach = false});
     q_hold_ = cmd_.q_target;
   } else {

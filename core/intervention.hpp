@@ -1,5 +1,5 @@
 #pragma once
-// The autonomous intervention of one episode (paper Sec. II-III; docs/architecture.md, loop step 7
+// The autonomous intervention of one episode (paper Sec. II-III; docs/architecture.md, loop stage 4
 // and "The intervention"): the task state machine that, each control tick, turns the navigation's
 // estimates into arm and vehicle commands through the hierarchical controller.
 //
@@ -70,10 +70,13 @@ struct InterventionInputs {
   ArmJoints q = ArmJoints::Zero();    // joint encoders, rad
   GripperState gripper = GripperState::kOpen;
   std::string grasp_failure;  // why the last close did not hold (kClosedEmpty)
-  // What the pilot sees on the video, when the panel is in the picture: the gripper against
-  // the valve as they are (a person judges the two together on one image, not through the
-  // navigation chain; the pilot adds its own delay and errors). Empty: the pilot works from
-  // the estimate, as the robot does.
+};
+
+// What the pilot sees on the video, when the panel is in the picture: the gripper against the
+// valve as they are (a person judges the two together on one image, not through the navigation
+// chain; the pilot adds its own delay and errors). Given to demonstrations only: the autonomous
+// reproduction works from the estimate alone. Empty: the pilot works from the estimate too.
+struct PilotView {
   std::optional<Pose3> X_VE_seen;
 };
 
@@ -113,8 +116,9 @@ class Intervention {
   Intervention(const Intervention&) = delete;
   Intervention& operator=(const Intervention&) = delete;
 
-  /// One control tick of length dt_s > 0.
-  const InterventionCommand& Tick(const InterventionInputs& in, double dt_s);
+  /// One control tick of length dt_s > 0. pilot_view: what the pilot sees (demonstrations).
+  const InterventionCommand& Tick(const InterventionInputs& in, double dt_s,
+                                  const PilotView& pilot_view = {});
 
   Mode mode() const { return mode_; }
   TaskPhase phase() const { return cmd_.phase; }
@@ -166,6 +170,7 @@ class Intervention {
   std::optional<Teleop> teleop_;
   Demonstration recording_;
   InterventionCommand cmd_;
+  PilotView pilot_view_;  // this tick's
   double phase_start_s_ = 0.0;
   Pose3 X_WB_hold_ = Pose3::Identity();
   ArmJoints q_hold_ = ArmJoints::Zero();

@@ -1,6 +1,7 @@
-// The navigation around the filter (core/ekf_slam.hpp): valve estimates composed from the
-// panel landmark, the per-valve handle-angle trackers, the detection tracker and the Navigator
-// that feeds the EkfSlam its sensors and detections (docs/architecture.md, "Navigation").
+// Valve estimates, the handle-angle and detection trackers, and the Navigator
+// (core/navigator.hpp; docs/architecture.md, "Navigation").
+#include "core/navigator.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,8 +10,6 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-
-#include "core/ekf_slam.hpp"
 
 namespace valvesim {
 namespace {

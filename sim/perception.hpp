@@ -1,5 +1,5 @@
 #pragma once
-// The camera tick's perception hook (docs/architecture.md, loop step 5): what the loop calls to
+// The camera tick's perception hook (docs/architecture.md, loop stage 2): what the loop calls to
 // turn the scene the camera sees into a panel detection. Two implementations:
 //   - the rendered pipeline (OSMesa + ORB + Hough), in vision/, adapted in app/ because sim/
 //     does not link vision;

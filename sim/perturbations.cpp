@@ -88,7 +88,6 @@ void Perturbations::Update(std::int64_t step, const Mat3& R_WB, std::vector<Even
 
 void Perturbations::UpdateCamera(std::int64_t step, std::vector<Event>* events) {
   const double t = static_cast<double>(step) * dt_s_;
-  camera_occluded_ = false;
   for (std::size_t i = 0; i < occlusions_.size(); ++i) {
     const Window& w = occlusions_[i];
     const auto index = static_cast<std::int64_t>(i);
@@ -100,8 +99,12 @@ void Perturbations::UpdateCamera(std::int64_t step, std::vector<Event>* events) 
     } else if (step == w.end) {
       events->push_back({t, "camera_occlusion_end", {{"index", index}}});
     }
-    camera_occluded_ = camera_occluded_ || (step >= w.first && step < w.end);
   }
+}
+
+bool Perturbations::CameraOccludedAt(std::int64_t step) const {
+  return std::any_of(occlusions_.begin(), occlusions_.end(),
+                     [step](const Window& w) { return step >= w.first && step < w.end; });
 }
 
 void Perturbations::UpdateThrusters(std::int64_t step, std::vector<Event>* events) {

@@ -11,7 +11,8 @@
 // current model but "none", "current_step" when a step current changes.
 //
 // Camera occlusions act on the steps n with round(start/dt) <= n < round((start+duration)/dt)
-// (at least one), like a force push: camera_occluded() is true during the prepared step, and
+// (at least one), like a force push: CameraOccludedAt(n) is true on them (the camera of step n
+// looks before the step is prepared), and
 // the events are "camera_occlusion_start" (index, duration_s) and "camera_occlusion_end" (index).
 // A thruster failure acts from step round(start/dt) to the end: thrust_factors() holds, per
 // thruster, the product of the thrust_factor of every failure of it that has started (1 for a
@@ -44,8 +45,8 @@ class Perturbations {
   const Vec3& force_W() const { return force_W_; }
   /// Water velocity during the prepared step, W, m/s.
   const Vec3& current_W() const { return current_W_; }
-  /// Whether the camera sees nothing during the prepared step.
-  bool camera_occluded() const { return camera_occluded_; }
+  /// Whether the camera sees nothing on step n (at t_n).
+  bool CameraOccludedAt(std::int64_t step) const;
   /// Per thruster (vehicle.thrusters order), the fraction of its thrust it gives in the
   /// prepared step.
   std::span<const double> thrust_factors() const { return thrust_factors_; }
@@ -85,7 +86,6 @@ class Perturbations {
   Vec3 gm_state_ = Vec3::Zero();
   Vec3 force_W_ = Vec3::Zero();
   Vec3 current_W_ = Vec3::Zero();
-  bool camera_occluded_ = false;
   std::vector<double> thrust_factors_;
 };
 

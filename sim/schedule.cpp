@@ -4,8 +4,8 @@ namespace valvesim {
 
 const char* StageName(Stage stage) {
   static constexpr std::array<const char*, kNumStages> kNames = {
-      "perturbations", "hydrodynamics", "physics", "sensors", "camera",
-      "navigation",    "control",       "task",    "metrics"};
+      "sensors", "camera",        "navigation",    "task",   "control",
+      "metrics", "perturbations", "hydrodynamics", "physics"};
   return kNames[static_cast<std::size_t>(stage)];
 }
 
@@ -15,7 +15,7 @@ Schedule::Schedule(const Scenario& s) {
   period_[static_cast<int>(Stage::kCamera)] = StepsPerPeriod(dt, s.camera.rate_hz);
   period_[static_cast<int>(Stage::kControl)] = StepsPerPeriod(dt, s.sim.control_rate_hz);
   period_[static_cast<int>(Stage::kTask)] = StepsPerPeriod(dt, s.sim.control_rate_hz);
-  period_[static_cast<int>(Stage::kMetrics)] = StepsPerPeriod(dt, s.sim.log_rate_hz);
+  log_period_ = StepsPerPeriod(dt, s.sim.log_rate_hz);
 }
 
 }  // namespace valvesim

@@ -49,7 +49,8 @@ Simulation::Simulation(const Scenario& scenario, EpisodeSpec episode, Simulation
       sensors_(scenario),
       navigator_(scenario),
       intervention_(MakeIntervention(scenario, episode)),
-      velocity_controller_(scenario.vehicle_control.velocity, scenario.vehicle) {
+      velocity_controller_(scenario.vehicle_control.velocity, scenario.vehicle),
+      metrics_(scenario, episode, world_) {
   if (hooks_.perception) {
     perception_ = hooks_.perception;
   } else if (scenario.camera.mode == "model") {
@@ -58,198 +59,24 @@ Simulation::Simulation(const Scenario& scenario, EpisodeSpec episode, Simulation
   } else if (scenario.camera.mode == "render" && episode.mode != EpisodeSpec::Mode::kPassive) {
     throw std::invalid_argument("camera.mode \"render\" needs the vision pipeline as perception");
   }
-  summary_.seed = scenario.seed;
-  summary_.vehicle_excursion_m = 0.0;
-  summary_.max_contact_impulse_Ns = 0.0;
-  end_step_ = std::llround(scenario.sim.duration_s / scenario.sim.physics_dt_s);
   control_dt_s_ = 1.0 / scenario.sim.control_rate_hz;
-  const VehicleState truth = world_.vehicle();
-  p_WB_start_ = truth.X_WB.translation();
-  hull_B_ = HullEndSpheres_B(scenario.vehicle);
-  summary_.min_face_clearance_m = FaceClearance_m();
-
-  // Navigation starts from a noisy fix and the sensors' first samples (step 0).
-  const InitialFix fix = sensors_.MakeInitialFix(0, truth);
+  // Navigation starts from a noisy fix; step 0's sensor stage gives it the first samples.
+  const InitialFix fix = sensors_.MakeInitialFix(0, world_.vehicle());
   navigator_.Start(fix.t_s, fix.p_WB_W, fix.v_WB_W);
-  sensors_.Sample(0, truth, &readings_);
-  navigator_.OnSensors(readings_);
-
-  if (episode.mode == EpisodeSpec::Mode::kReproduce) {
-    const std::size_t ticks =
-        static_cast<std::size_t>(scenario.sim.duration_s * scenario.sim.control_rate_hz) + 1;
-    reach_tau_s_.reserve(ticks);
-    reach_p_VE_V_m_.reserve(ticks);
-  }
+  ReadEstimate();
   events_.reserve(64);
   columns_ = TrajectoryColumns(*this);
   row_.resize(columns_.size());
   if (hooks_.observer) hooks_.observer->OnColumns(columns_);
 }
 
-Pose3 Simulation::X_WB_estimate() const {
-  const Mat3 R_WB = navigator_.imu() ? navigator_.imu()->R_WB : Mat3::Identity();
-  return MakePose(R_WB, navigator_.ekf().p_WB_W());
-}
-
-void Simulation::RunStage(Stage stage) {
-  switch (stage) {
-    case Stage::kPerturbations:
-      world_.ApplyPerturbations();
-      break;
-    case Stage::kHydrodynamics:
-      world_.ApplyHydrodynamics();
-      break;
-    case Stage::kPhysics:
-      world_.StepPhysics();
-      break;
-    case Stage::kSensors:
-      SampleSensors();
-      break;
-    case Stage::kCamera:
-      CameraTick();
-      break;
-    case Stage::kNavigation:
-      NavigationTick();
-      break;
-    case Stage::kControl:
-      ControlTick();
-      break;
-    case Stage::kTask:
-      TaskTick();
-      break;
-    case Stage::kMetrics:
-      LogRow();
-      break;
-  }
-}
-
-// The state after the physics stage of step n is the state at step n + 1: sensors and the
-// camera stamp their samples with that time.
-void Simulation::SampleSensors() { sensors_.Sample(step_ + 1, world_.vehicle(), &readings_); }
-
-void Simulation::CameraTick() {
-  camera_ticked_ = perception_ != nullptr;
-  if (!perception_) return;
-  ++summary_.camera_frames;
-  if (world_.camera_occluded()) {  // no image reaches perception (scenario.camera_occlusions)
-    has_detection_ = false;
-    return;
-  }
-  std::optional<Pose3> prior_X_CP;
-  if (const auto landmark = navigator_.ekf().landmark(0)) {
-    const Pose3 X_WC = X_WB_estimate() * scenario_.camera.X_BC();
-    prior_X_CP = X_WC.inverse() * landmark->X_WP();
-  }
-  has_detection_ = perception_->Observe(world_.scene_state(), prior_X_CP, &detection_);
-}
-
-void Simulation::NavigationTick() {
-  navigator_.OnSensors(readings_);
-  if (!camera_ticked_) return;
-  camera_ticked_ = false;
-  const double t_s = static_cast<double>(step_ + 1) * scenario_.sim.physics_dt_s;
-  const CameraTickResult r = navigator_.OnCamera(t_s, has_detection_ ? &detection_ : nullptr);
-  detected_ = r.update == UpdateResult::kAccepted || r.update == UpdateResult::kInitialized ||
-              r.update == UpdateResult::kReacquired || r.update == UpdateResult::kReinitialized;
-  if (detected_) ++summary_.detections;
-  if (has_detection_ && r.update == UpdateResult::kRejected) {
-    Emit({t_s, "detection_rejected", {{"mahalanobis_sq", navigator_.ekf().last_mahalanobis_sq()}}});
-  }
-  if (r.update == UpdateResult::kReinitialized) Emit({t_s, "landmark_reinitialized", {}});
-  if (r.transition != DetectionTransition::kNone) {
-    Event event{t_s, DetectionTransitionName(r.transition), {}};
-    if (r.transition == DetectionTransition::kLost) {  // why the last frame gave nothing
-      const std::string why = has_detection_ ? "the navigation filter rejected the detection"
-                                             : perception_->MissReason();
-      if (!why.empty()) event.data.emplace_back("reason", why);
-    }
-    Emit(std::move(event));
-  }
-}
-
-void Simulation::ControlTick() {
-  if (!intervention_) return;
-  InterventionInputs in;
-  in.t_s = time_s();
-  in.X_WB = X_WB_estimate();
-  if (const auto valve = navigator_.valve(scenario_.task.valve_index)) {
-    in.X_WV = valve->X_WV;
-    in.valve_relative_std_m = valve->relative_position_std_m;
-  }
-  in.q = world_.joint_angles();
-  const GripperStatus& gripper = world_.gripper();
-  in.gripper = ToGripperState(gripper.phase);
-  if (gripper.has_check && !gripper.last_check.ok) in.grasp_failure = gripper.last_check.message;
-  if (detected_) in.X_VE_seen = world_.X_WV(scenario_.task.valve_index).inverse() * world_.X_WE();
-
-  const InterventionCommand& cmd = intervention_->Tick(in, control_dt_s_);
-  last_command_ = &cmd;
-  world_.SetJointTargets(cmd.q_target);
-  if (cmd.gripper == GripperCommand::kClose) world_.CloseGripper();
-  if (cmd.gripper == GripperCommand::kOpen) world_.OpenGripper();
-
-  // Body-velocity PID on the estimated velocity (EKF, rotated into B) and the IMU yaw rate.
-  Vec4 nu_meas = Vec4::Zero();
-  nu_meas.head<3>() = in.X_WB.linear().transpose() * navigator_.ekf().v_WB_W();
-  if (navigator_.imu()) nu_meas[3] = navigator_.imu()->w_WB_B.z();
-  world_.RequestBodyWrench(velocity_controller_.Update(cmd.nu_B, nu_meas, control_dt_s_));
-
-  if (cmd.phase_changed)
-    Emit({in.t_s, "task_phase", {{"phase", std::string(TaskPhaseName(cmd.phase))}}});
-  if (cmd.reach_paused_changed) {
-    Emit({in.t_s,
-          cmd.reach_paused ? "reach_paused" : "reach_resumed",
-          {{"valve_std_m", in.valve_relative_std_m}}});
-  }
-  if (cmd.has_controller && cmd.controller.switched) {
-    Event e{in.t_s,
-            cmd.controller.ik_fallback ? "ik_fallback" : "control_level",
-            {{"from", std::string(ControlLevelName(cmd.controller.previous_level))},
-             {"to", std::string(ControlLevelName(cmd.controller.level))}}};
-    if (cmd.controller.ik_fallback) {
-      e.data.emplace_back("ik", std::string(IkVerdictName(cmd.controller.ik_verdict)));
-      e.data.emplace_back("limiting_joint",
-                          static_cast<std::int64_t>(cmd.controller.ik_limiting_joint));
-    }
-    Emit(std::move(e));
-  }
-  if (cmd.phase == TaskPhase::kReach && cmd.has_desired &&
-      episode_.mode == EpisodeSpec::Mode::kReproduce) {
-    reach_tau_s_.push_back(cmd.dmp_tau_s);
-    reach_p_VE_V_m_.push_back(
-        (world_.X_WV(scenario_.task.valve_index).inverse() * world_.X_WE()).translation());
-  }
-}
-
-void Simulation::TaskTick() {
-  if (world_.contact_stats().max_impulse_Ns > scenario_.task.collision_impulse_Ns) {
-    Finish(false, "collision", "a contact impulse exceeded task.collision_impulse_Ns");
-    return;
-  }
-  if (!intervention_ || !intervention_->finished()) return;
-  if (intervention_->phase() == TaskPhase::kFailed) {
-    Finish(false, intervention_->failure_outcome(), intervention_->failure_reason());
-  } else if (episode_.mode == EpisodeSpec::Mode::kDemonstrate) {
-    Finish(true, "demonstrated", "the pilot reached the grasp pose and the grasp held");
-  } else {
-    const double turned_deg = ValveTurnedSinceGraspDeg().value_or(0.0);
-    if (std::abs(turned_deg - scenario_.task.turn_deg) <= scenario_.task.turn_tolerance_deg) {
-      Finish(true, "turned", "the valve was grasped and turned by task.turn_deg");
-    } else {
-      char reason[160];
-      std::snprintf(reason, sizeof reason,
-                    "the valve was released %.1f deg from its angle at the grasp, outside "
-                    "task.turn_deg +- task.turn_tolerance_deg",
-                    turned_deg);
-      Finish(false, "turn_failed", reason);
-    }
-  }
-}
-
-void Simulation::Emit(Event event) { events_.push_back(std::move(event)); }
-
 bool Simulation::Step() {
   if (finished_) return false;
+  record_.step = step_;
+  record_.t_s = time_s();
+  record_.camera.reset();
+  record_.camera_update.reset();
+  record_.task_ticked = false;
   for (int i = 0; i < kNumStages; ++i) {
     const Stage stage = static_cast<Stage>(i);
     if (!schedule_.Due(stage, step_)) continue;
@@ -261,19 +88,9 @@ bool Simulation::Step() {
     } else {
       RunStage(stage);
     }
-    if (finished_) break;
+    if (finished_) break;  // the metrics stage ended the run: the state stays at t_n
   }
-  ++step_;
-  UpdateRunningMetrics();
-  if (!finished_) {
-    if (!world_.vehicle().X_WB.translation().allFinite()) {
-      Finish(false, "numerical_failure", "the vehicle state became non-finite");
-    } else if (step_ >= end_step_ && episode_.mode == EpisodeSpec::Mode::kPassive) {
-      Finish(true, "passive", "a passive episode (no controller) ran for sim.duration_s");
-    } else if (step_ >= end_step_) {
-      Finish(false, "timeout", "the run reached sim.duration_s before the task was done");
-    }
-  }
+  if (!finished_) ++step_;
   world_.DrainEvents(&events_);
   std::stable_sort(events_.begin(), events_.end(),
                    [](const Event& a, const Event& b) { return a.t_s < b.t_s; });
@@ -284,43 +101,186 @@ bool Simulation::Step() {
   return !finished_;
 }
 
-void Simulation::UpdateRunningMetrics() {
-  summary_.physics_steps = step_;
-  summary_.sim_time_s = time_s();
-  summary_.max_contact_impulse_Ns = world_.contact_stats().max_impulse_Ns;
-  const bool grasped = world_.gripper().phase == GripperPhase::kGrasped;
-  if (grasped && !was_grasped_) {
-    valve_angle_at_grasp_rad_ = world_.valve_angle_rad(scenario_.task.valve_index);
-  }
-  was_grasped_ = grasped;
-  const Vec3 p_WB = world_.vehicle().X_WB.translation();
-  const double excursion = (p_WB - p_WB_start_).norm();
-  if (std::isfinite(excursion)) {
-    summary_.vehicle_excursion_m = std::max(*summary_.vehicle_excursion_m, excursion);
-  }
-  const double clearance_m = FaceClearance_m();
-  if (std::isfinite(clearance_m)) {
-    summary_.min_face_clearance_m = std::min(*summary_.min_face_clearance_m, clearance_m);
-  }
-  if (schedule_.Due(Stage::kMetrics, step_ - 1)) {
-    nav_error_sq_sum_ += (navigator_.ekf().p_WB_W() - p_WB).squaredNorm();
-    ++nav_error_count_;
-  }
-}
-
-double Simulation::FaceClearance_m() const {
-  // The true face of the panel the task is on (all valves share it).
-  const Pose3 X_WB = world_.vehicle().X_WB;
-  const Pose3 X_BF = X_WB.inverse() * FaceFromValve(world_.X_WV(scenario_.task.valve_index),
-                                                    scenario_.panel.stem_length_m);
-  return std::min(ArmFaceClearance_m(scenario_.arm, X_BF, world_.joint_angles()),
-                  HullFaceClearance_m(hull_B_, X_BF));
-}
-
 const RunSummary& Simulation::Run() {
   while (Step()) {
   }
-  return summary_;
+  return summary();
+}
+
+void Simulation::RunStage(Stage stage) {
+  switch (stage) {
+    case Stage::kSensors:
+      SensorStage();
+      break;
+    case Stage::kCamera:
+      CameraStage();
+      break;
+    case Stage::kNavigation:
+      NavigationStage();
+      break;
+    case Stage::kTask:
+      TaskStage();
+      break;
+    case Stage::kControl:
+      ControlStage();
+      break;
+    case Stage::kMetrics:
+      MetricsStage();
+      break;
+    case Stage::kPerturbations:
+      world_.ApplyPerturbations();
+      break;
+    case Stage::kHydrodynamics:
+      world_.ApplyHydrodynamics();
+      break;
+    case Stage::kPhysics:
+      world_.StepPhysics();
+      break;
+  }
+}
+
+// 1. sensors: the IMU, DVL and depth samples due at t_n, of the true state.
+void Simulation::SensorStage() { sensors_.Sample(step_, world_.vehicle(), &record_.readings); }
+
+// 2. camera: a frame of the scene, with navigation's latest prediction of the panel as the
+// tracking prior.
+void Simulation::CameraStage() {
+  if (!perception_) return;
+  CameraFrame& frame = record_.camera.emplace();
+  frame.occluded = world_.camera_occluded();
+  if (frame.occluded) {  // no image reaches perception (scenario.camera_occlusions)
+    frame.miss_reason = "the camera's view was occluded (camera_occlusions)";
+    return;
+  }
+  std::optional<Pose3> prior_X_CP;
+  if (record_.panel) {
+    const Pose3 X_WC = record_.X_WB_est * scenario_.camera.X_BC();
+    prior_X_CP = X_WC.inverse() * record_.panel->X_WP();
+  }
+  if (perception_->Observe(world_.scene_state(), prior_X_CP, &detection_)) {
+    frame.detection = detection_;
+  } else {
+    frame.miss_reason = perception_->MissReason();
+  }
+}
+
+// 3. navigation: the EKF's updates on the samples and the frame -> the estimate.
+void Simulation::NavigationStage() {
+  navigator_.OnSensors(record_.readings);
+  const bool sampled =
+      record_.readings.imu || record_.readings.dvl || record_.readings.depth || record_.camera;
+  if (record_.camera) {
+    const CameraFrame& frame = *record_.camera;
+    const PanelDetection* d = frame.detection ? &*frame.detection : nullptr;
+    const CameraTickResult r = navigator_.OnCamera(record_.t_s, d);
+    record_.camera_update = r;
+    record_.detected =
+        r.update == UpdateResult::kAccepted || r.update == UpdateResult::kInitialized ||
+        r.update == UpdateResult::kReacquired || r.update == UpdateResult::kReinitialized;
+    EmitDetectionEvents(frame, r);
+  }
+  // The filter moves only on samples and frames: between them the estimate stands.
+  if (sampled) ReadEstimate();
+}
+
+void Simulation::ReadEstimate() {
+  const Mat3 R_WB = navigator_.imu() ? navigator_.imu()->R_WB : Mat3::Identity();
+  record_.X_WB_est = MakePose(R_WB, navigator_.ekf().p_WB_W());
+  record_.v_WB_W_est = navigator_.ekf().v_WB_W();
+  record_.yaw_rate_est_rad_s = navigator_.imu() ? navigator_.imu()->w_WB_B.z() : 0.0;
+  record_.p_WB_cov = navigator_.ekf().cov_p_WB();
+  record_.panel = navigator_.ekf().landmark(0);
+  record_.valve = navigator_.valve(scenario_.task.valve_index);
+}
+
+void Simulation::EmitDetectionEvents(const CameraFrame& frame, const CameraTickResult& r) {
+  const double t_s = record_.t_s;
+  if (frame.detection && r.update == UpdateResult::kRejected) {
+    Emit({t_s, "detection_rejected", {{"mahalanobis_sq", navigator_.ekf().last_mahalanobis_sq()}}});
+  }
+  if (r.update == UpdateResult::kReinitialized) Emit({t_s, "landmark_reinitialized", {}});
+  if (r.transition == DetectionTransition::kNone) return;
+  Event event{t_s, DetectionTransitionName(r.transition), {}};
+  if (r.transition == DetectionTransition::kLost) {  // why the last frame gave nothing
+    const std::string why =
+        frame.detection ? "the navigation filter rejected the detection" : frame.miss_reason;
+    if (!why.empty()) event.data.emplace_back("reason", why);
+  }
+  Emit(std::move(event));
+}
+
+// 4. task: the intervention's state machine on the estimate -> this tick's command.
+void Simulation::TaskStage() {
+  if (!intervention_) return;
+  InterventionInputs in;
+  in.t_s = record_.t_s;
+  in.X_WB = record_.X_WB_est;
+  if (record_.valve) {
+    in.X_WV = record_.valve->X_WV;
+    in.valve_relative_std_m = record_.valve->relative_position_std_m;
+  }
+  in.q = world_.joint_angles();  // the encoders
+  const GripperStatus& gripper = world_.gripper();
+  in.gripper = ToGripperState(gripper.phase);
+  if (gripper.has_check && !gripper.last_check.ok) in.grasp_failure = gripper.last_check.message;
+  PilotView pilot_view;  // a demonstration's pilot sees the panel on the video when it is seen
+  if (episode_.mode == EpisodeSpec::Mode::kDemonstrate && record_.detected) {
+    pilot_view.X_VE_seen = world_.X_WV(scenario_.task.valve_index).inverse() * world_.X_WE();
+  }
+  const InterventionCommand& cmd = intervention_->Tick(in, control_dt_s_, pilot_view);
+  record_.command = &cmd;
+  record_.task_ticked = true;
+  EmitCommandEvents(cmd, in.valve_relative_std_m);
+}
+
+void Simulation::EmitCommandEvents(const InterventionCommand& cmd, double valve_std_m) {
+  const double t_s = record_.t_s;
+  if (cmd.phase_changed) {
+    Emit({t_s, "task_phase", {{"phase", std::string(TaskPhaseName(cmd.phase))}}});
+  }
+  if (cmd.reach_paused_changed) {
+    Emit(
+        {t_s, cmd.reach_paused ? "reach_paused" : "reach_resumed", {{"valve_std_m", valve_std_m}}});
+  }
+  if (cmd.has_controller && cmd.controller.switched) {
+    Event e{t_s,
+            cmd.controller.ik_fallback ? "ik_fallback" : "control_level",
+            {{"from", std::string(ControlLevelName(cmd.controller.previous_level))},
+             {"to", std::string(ControlLevelName(cmd.controller.level))}}};
+    if (cmd.controller.ik_fallback) {
+      e.data.emplace_back("ik", std::string(IkVerdictName(cmd.controller.ik_verdict)));
+      e.data.emplace_back("limiting_joint",
+                          static_cast<std::int64_t>(cmd.controller.ik_limiting_joint));
+    }
+    Emit(std::move(e));
+  }
+}
+
+// 5. control: the command to the actuators - joint servo targets, the gripper, and the body
+// velocity through the PID (on the estimated velocity, rotated into B, and the IMU yaw rate) to
+// the thruster allocation.
+void Simulation::ControlStage() {
+  const InterventionCommand* cmd = record_.command;
+  if (!cmd || !record_.task_ticked) return;
+  world_.SetJointTargets(cmd->q_target);
+  if (cmd->gripper == GripperCommand::kClose) world_.CloseGripper();
+  if (cmd->gripper == GripperCommand::kOpen) world_.OpenGripper();
+  Vec4 nu_meas;
+  nu_meas << record_.X_WB_est.linear().transpose() * record_.v_WB_W_est, record_.yaw_rate_est_rad_s;
+  record_.wrench_B = velocity_controller_.Update(cmd->nu_B, nu_meas, control_dt_s_);
+  world_.RequestBodyWrench(record_.wrench_B);
+}
+
+// 6. metrics: RunMetrics on the record and the true state; the row; the end of the run.
+void Simulation::MetricsStage() {
+  const bool row_due = schedule_.RowDue(step_);
+  record_.verdict = metrics_.Update(record_, world_, intervention_.get(), row_due);
+  if (row_due || record_.verdict) LogRow();  // the final state always has its row
+  if (!record_.verdict) return;
+  finished_ = true;
+  Emit({record_.t_s,
+        "run_end",
+        {{"outcome", record_.verdict->outcome}, {"success", record_.verdict->success}}});
 }
 
 void Simulation::LogRow() {
@@ -329,41 +289,6 @@ void Simulation::LogRow() {
   hooks_.observer->OnRow(row_);
 }
 
-std::optional<double> Simulation::ValveTurnedSinceGraspDeg() const {
-  if (!valve_angle_at_grasp_rad_) return std::nullopt;
-  return RadToDeg(world_.valve_angle_rad(scenario_.task.valve_index) - *valve_angle_at_grasp_rad_);
-}
-
-void Simulation::FillFinalMetrics() {
-  if (nav_error_count_ > 0) {
-    summary_.nav_position_rms_m =
-        std::sqrt(nav_error_sq_sum_ / static_cast<double>(nav_error_count_));
-  }
-  if (summary_.camera_frames > 0) {
-    summary_.detection_rate =
-        static_cast<double>(summary_.detections) / static_cast<double>(summary_.camera_frames);
-  }
-  summary_.valve_turned_deg = ValveTurnedSinceGraspDeg();
-  if (!intervention_) return;
-  summary_.ik_fallbacks = intervention_->end_effector_controller().ik_fallbacks();
-  if (intervention_->grasp_time_s()) {
-    summary_.time_to_grasp_s = *intervention_->grasp_time_s();
-    const GraspCheck& check = world_.gripper().last_check;
-    summary_.grasp_position_error_m = check.position_error_m;
-    summary_.grasp_orientation_error_deg = check.angle_error_deg;
-  }
-  if (episode_.model && reach_tau_s_.size() >= 2) {
-    summary_.rms_to_demo_mean_m = RmsToDemoMean(*episode_.model, reach_tau_s_, reach_p_VE_V_m_);
-  }
-}
-
-void Simulation::Finish(bool success, std::string outcome, std::string reason) {
-  finished_ = true;
-  summary_.success = success;
-  summary_.outcome = std::move(outcome);
-  summary_.reason = std::move(reason);
-  FillFinalMetrics();
-  Emit({time_s(), "run_end", {{"outcome", summary_.outcome}, {"success", success}}});
-}
+void Simulation::Emit(Event event) { events_.push_back(std::move(event)); }
 
 }  // namespace valvesim

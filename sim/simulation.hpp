@@ -1,16 +1,21 @@
 #pragma once
-// The fixed-step loop (docs/architecture.md, "The loop"): owns time and runs, on every physics
-// step, the stages due on it in the fixed order of sim/schedule.hpp:
-//   perturbations -> hydrodynamics -> physics      World (Bullet)
-//   sensors                                          IMU, DVL, depth samples of the truth
-//   camera                                           Perception -> panel detection
-//   navigation                                       EKF-SLAM (Navigator)
-//   control                                          Intervention -> joints, gripper; velocity
-//                                                    PID -> thruster allocation
-//   task                                             outcome checks (done, failed, collision)
-//   metrics                                          a trajectory row
-// It reports rows and events to an observer and fills the run summary. Deterministic: no clock,
-// no global state; the optional WallClock only measures per-stage cost.
+// The fixed-step loop (docs/architecture.md, "The loop and its record"): owns time and runs, on
+// every physics step n, the stages due on it in the fixed order of sim/schedule.hpp, each
+// reading its inputs from and writing its outputs to the step's record (sim/step_record.hpp).
+// On the state at t_n (on step 0 the initial state), stamped t_n:
+//   sensors      IMU, DVL, depth samples of the truth                   -> readings
+//   camera       Perception: render + vision, or the detection model    -> frame, detection
+//   navigation   EKF-SLAM (Navigator) on the readings and the frame     -> estimate, valve
+//   task         Intervention: state machine, DMP, hierarchical
+//                controller on the estimate                              -> command
+//   control      joint targets, gripper; velocity PID -> allocation     -> wrench
+//   metrics      RunMetrics: running metrics, the verdict; a row at the log rate
+// then, unless the metrics stage ended the run, the world steps from t_n to t_(n+1):
+//   perturbations -> hydrodynamics -> physics                            World (Bullet)
+// So the first row is the initial state, a push scheduled at t shows in the rows after t, and
+// a run's final state is its last row. It reports rows and events to an observer.
+// Deterministic: no clock, no global state; the optional WallClock only measures per-stage
+// cost.
 //
 // An episode is one of: kReproduce (the learned DMP drives the reach, then grasp and turn),
 // kDemonstrate (the seeded pilot teleoperates to the grasp; the recording is the
@@ -24,31 +29,23 @@
 #include <vector>
 
 #include "core/dmp.hpp"
-#include "core/ekf_slam.hpp"
 #include "core/intervention.hpp"
 #include "core/keep_out.hpp"
+#include "core/navigator.hpp"
 #include "core/scenario.hpp"
 #include "core/scene.hpp"
 #include "core/velocity_controller.hpp"
+#include "sim/episode.hpp"
 #include "sim/perception.hpp"
+#include "sim/run_metrics.hpp"
 #include "sim/run_observer.hpp"
 #include "sim/run_summary.hpp"
 #include "sim/schedule.hpp"
 #include "sim/sensors.hpp"
+#include "sim/step_record.hpp"
 #include "sim/world.hpp"
 
 namespace valvesim {
-
-struct EpisodeSpec {
-  enum class Mode { kPassive, kReproduce, kDemonstrate };
-  Mode mode = Mode::kPassive;
-  const DmpModel* model = nullptr;  // kReproduce: must outlive the Simulation's constructor
-  int demo_index = 0;               // kDemonstrate: which demonstration (its pilot stream)
-  // kReproduce, kDemonstrate: a controller of one's own in place of the hierarchical one
-  // (core/end_effector_controller.hpp); null: the hierarchical controller. Must outlive the
-  // Simulation.
-  EndEffectorController* controller = nullptr;
-};
 
 struct SimulationHooks {
   RunObserver* observer = nullptr;  // may be null
@@ -66,17 +63,21 @@ class Simulation {
   /// perception). The scenario must outlive the Simulation.
   Simulation(const Scenario& scenario, EpisodeSpec episode, SimulationHooks hooks);
 
-  /// Runs one physics step and every stage due on it. Returns false once the run is over.
+  /// Runs the stages due on this step and, unless the run ends in one of them, the physics step
+  /// to the next. Returns false once the run is over.
   bool Step();
   /// Steps until the run is over; returns the summary.
   const RunSummary& Run();
 
-  const RunSummary& summary() const { return summary_; }
+  const RunSummary& summary() const { return metrics_.summary(); }
   const Scenario& scenario() const { return scenario_; }
   const World& world() const { return world_; }
   const Navigator& navigator() const { return navigator_; }
   const Intervention* intervention() const { return intervention_.get(); }
-  const InterventionCommand* last_command() const { return last_command_; }
+  /// The record of the step being run (or, between Step calls, of the last one run).
+  const StepRecord& record() const { return record_; }
+  /// The latest command (null before the first task tick and in a passive episode).
+  const InterventionCommand* last_command() const { return record_.command; }
   bool finished() const { return finished_; }
   std::int64_t step_index() const { return step_; }
   double time_s() const { return static_cast<double>(step_) * scenario_.sim.physics_dt_s; }
@@ -84,29 +85,25 @@ class Simulation {
   const std::array<double, kNumStages>& stage_seconds() const { return stage_seconds_; }
   /// What the camera sees now (true state), for the renderer.
   SceneState scene_state() const { return world_.scene_state(); }
-  /// Vehicle pose estimate: EKF position with the IMU orientation.
-  Pose3 X_WB_estimate() const;
-  /// Whether the last camera tick produced a detection the filter accepted.
-  bool detected() const { return detected_; }
+  /// Whether the latest camera frame gave a detection the filter took.
+  bool detected() const { return record_.detected; }
   /// The trajectory columns (units in the names), the same for every row.
   const std::vector<std::string>& columns() const { return columns_; }
 
  private:
   void RunStage(Stage stage);
-  void SampleSensors();
-  void CameraTick();
-  void NavigationTick();
-  void ControlTick();
-  void TaskTick();
+  void SensorStage();
+  void CameraStage();
+  void NavigationStage();
+  void TaskStage();
+  void ControlStage();
+  void MetricsStage();
+  // The navigation estimate into the record.
+  void ReadEstimate();
+  void EmitDetectionEvents(const CameraFrame& frame, const CameraTickResult& r);
+  void EmitCommandEvents(const InterventionCommand& cmd, double valve_std_m);
   void LogRow();
   void Emit(Event event);
-  // Least true clearance of the arm's joints and the hull to the panel face now, m.
-  double FaceClearance_m() const;
-  void UpdateRunningMetrics();
-  void Finish(bool success, std::string outcome, std::string reason);
-  void FillFinalMetrics();
-  /// The target valve's turn since the latest grasp of it (true angle), deg; empty before one.
-  std::optional<double> ValveTurnedSinceGraspDeg() const;
 
   const Scenario& scenario_;
   EpisodeSpec episode_;
@@ -119,27 +116,12 @@ class Simulation {
   Perception* perception_ = nullptr;
   std::unique_ptr<Intervention> intervention_;
   VelocityController velocity_controller_;
-  const InterventionCommand* last_command_ = nullptr;
-
-  SensorReadings readings_;
-  PanelDetection detection_;
-  bool camera_ticked_ = false;  // a camera tick happened this step (navigation consumes it)
-  bool has_detection_ = false;  // ... and it produced a detection
-  bool detected_ = false;
+  RunMetrics metrics_;
+  StepRecord record_;
+  PanelDetection detection_;  // perception's output buffer
   double control_dt_s_ = 0.0;
-
-  RunSummary summary_;
   std::int64_t step_ = 0;
-  std::int64_t end_step_ = 0;
   bool finished_ = false;
-  Vec3 p_WB_start_ = Vec3::Zero();
-  std::vector<BodySphere> hull_B_;                  // the hull's spheres, for min_face_clearance_m
-  std::optional<double> valve_angle_at_grasp_rad_;  // the target valve's, at the latest grasp
-  bool was_grasped_ = false;
-  double nav_error_sq_sum_ = 0.0;
-  std::int64_t nav_error_count_ = 0;
-  std::vector<double> reach_tau_s_;  // phase time and true p_VE during the DMP reach
-  std::vector<Vec3> reach_p_VE_V_m_;
   std::vector<Event> events_;
   std::vector<std::string> columns_;
   std::vector<double> row_;

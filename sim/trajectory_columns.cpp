@@ -17,8 +17,8 @@ void VisitColumns(const Simulation& sim, Sink&& add) {
   const World& world = sim.world();
   const Scenario& s = sim.scenario();
   const int k = s.task.valve_index;
-  const InterventionCommand* cmd = sim.last_command();
-  const NavigationEstimate nav = sim.navigator().estimate();
+  const StepRecord& rec = sim.record();
+  const InterventionCommand* cmd = rec.command;
   const VehicleState truth = world.vehicle();
 
   add("t_s", sim.time_s());
@@ -26,7 +26,7 @@ void VisitColumns(const Simulation& sim, Sink&& add) {
   add("control_level",
       cmd && cmd->has_controller ? static_cast<double>(cmd->controller.level) : kNaN);
   add("dmp_phase_s", cmd ? cmd->dmp_phase_s : kNaN);
-  add("detected", sim.detected() ? 1.0 : 0.0);
+  add("detected", rec.detected ? 1.0 : 0.0);
 
   const Vec3 p_WB = truth.X_WB.translation();
   const Vec3 rpy_WB = RpyFromRotation(truth.X_WB.linear());
@@ -42,21 +42,22 @@ void VisitColumns(const Simulation& sim, Sink&& add) {
   add("w_B_m_s", v_B.z());
   add("r_B_rad_s", truth.w_WB_B().z());
 
-  const Pose3 X_WB_est = sim.X_WB_estimate();
-  add("x_WB_est_m", nav.p_WB_W.x());
-  add("y_WB_est_m", nav.p_WB_W.y());
-  add("z_WB_est_m", nav.p_WB_W.z());
-  add("yaw_WB_est_rad", RpyFromRotation(X_WB_est.linear()).z());
-  add("std_x_WB_m", nav.p_WB_std_m.x());
-  add("std_y_WB_m", nav.p_WB_std_m.y());
-  add("std_z_WB_m", nav.p_WB_std_m.z());
-  add("nees_p_WB",
-      sim.navigator().ekf().initialized() ? sim.navigator().ekf().NeesPosition(p_WB) : kNaN);
-  add("x_WP_est_m", nav.has_panel ? nav.p_WP_W.x() : kNaN);
-  add("y_WP_est_m", nav.has_panel ? nav.p_WP_W.y() : kNaN);
-  add("z_WP_est_m", nav.has_panel ? nav.p_WP_W.z() : kNaN);
-  add("heading_WP_est_rad", nav.has_panel ? nav.panel_heading_rad : kNaN);
-  const std::optional<ValveEstimate> valve_est = sim.navigator().valve(k);
+  const Vec3 p_WB_est = rec.X_WB_est.translation();
+  const Vec3 p_WB_std = rec.p_WB_cov.diagonal().cwiseSqrt();
+  add("x_WB_est_m", p_WB_est.x());
+  add("y_WB_est_m", p_WB_est.y());
+  add("z_WB_est_m", p_WB_est.z());
+  add("yaw_WB_est_rad", RpyFromRotation(rec.X_WB_est.linear()).z());
+  add("std_x_WB_m", p_WB_std.x());
+  add("std_y_WB_m", p_WB_std.y());
+  add("std_z_WB_m", p_WB_std.z());
+  add("nees_p_WB", Nees<3>(Vec3(p_WB - p_WB_est), rec.p_WB_cov));
+  const std::optional<LandmarkEstimate>& panel = rec.panel;
+  add("x_WP_est_m", panel ? panel->p_WP_W.x() : kNaN);
+  add("y_WP_est_m", panel ? panel->p_WP_W.y() : kNaN);
+  add("z_WP_est_m", panel ? panel->p_WP_W.z() : kNaN);
+  add("heading_WP_est_rad", panel ? panel->heading_rad : kNaN);
+  const std::optional<ValveEstimate>& valve_est = rec.valve;
   add("std_p_BV_m", valve_est ? valve_est->relative_position_std_m : kNaN);
 
   const auto add_pose = [&](const char* prefix, const char* suffix, bool valid, const Pose3& X) {

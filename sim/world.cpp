@@ -150,7 +150,7 @@ int World::num_thrusters() const { return impl_->thrusters.size(); }
 std::span<const double> World::thruster_commands() const { return impl_->thrusters.commands(); }
 std::span<const double> World::thrusts_N() const { return impl_->thrusters.thrusts_N(); }
 Vec3 World::current_W() const { return impl_->perturbations.current_W(); }
-bool World::camera_occluded() const { return impl_->perturbations.camera_occluded(); }
+bool World::camera_occluded() const { return impl_->perturbations.CameraOccludedAt(impl_->step); }
 const ContactStats& World::contact_stats() const { return impl_->contacts.stats(); }
 
 SceneState World::scene_state() const {

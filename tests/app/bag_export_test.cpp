@@ -115,15 +115,15 @@ std::unique_ptr<Json> BagExportRun::dump_;
 TEST_F(BagExportRun, HasEveryTopicOncePerLogRowAndCameraFrame) {
   const Trajectory tr = ReadTrajectory(*dir_ / "a" / "trajectory.csv");
   const Json rows = tr.rows.size();
-  ASSERT_EQ(tr.rows.size(), 30u);
+  ASSERT_EQ(tr.rows.size(), 31u);  // 0, 0.1, ..., 3.0 s
   const Json& topics = dump_->at("topics");
   EXPECT_EQ(topics.at("/tf"), Json({"tf2_msgs/TFMessage", rows}));
   EXPECT_EQ(topics.at("/vehicle/pose"), Json({"geometry_msgs/PoseStamped", rows}));
   EXPECT_EQ(topics.at("/vehicle/pose_est"), Json({"geometry_msgs/PoseStamped", rows}));
   EXPECT_EQ(topics.at("/end_effector/pose"), Json({"geometry_msgs/PoseStamped", rows}));
   EXPECT_EQ(topics.at("/joint_states"), Json({"sensor_msgs/JointState", rows}));
-  EXPECT_EQ(topics.at("/camera/image_raw"), Json({"sensor_msgs/Image", 30}));
-  EXPECT_EQ(topics.at("/camera/camera_info"), Json({"sensor_msgs/CameraInfo", 30}));
+  EXPECT_EQ(topics.at("/camera/image_raw"), Json({"sensor_msgs/Image", 31}));
+  EXPECT_EQ(topics.at("/camera/camera_info"), Json({"sensor_msgs/CameraInfo", 31}));
   EXPECT_EQ(topics.at("/thrusters"), Json({"sensor_msgs/JointState", rows}));
   // The desired pose while the reach has one, the panel's estimate once navigation has it.
   std::size_t desired = 0, panel = 0;
@@ -185,7 +185,7 @@ TEST_F(BagExportRun, PosesAndJointsAreTheTrajectorysAtItsSimulatedTimes) {
 
 TEST_F(BagExportRun, CameraAndEventsAreTheRunsOwn) {
   const Json& image = dump_->at("/camera/image_raw").at(20);
-  EXPECT_NEAR(image[0].get<double>(), 2.001, 1e-9);  // camera ticks at 0.001, 0.101, ... s
+  EXPECT_NEAR(image[0].get<double>(), 2.0, 1e-9);  // camera ticks at 0, 0.1, ... s
   EXPECT_EQ(image, Json({image[0], 640, 480, "bgr8", 1920, 640 * 480 * 3}));
   EXPECT_EQ(dump_->at("/camera/camera_info").at(0),
             Json({515.97, 0.0, 320.0, 0.0, 514.68, 240.0, 0.0, 0.0, 1.0}));
@@ -210,7 +210,7 @@ TEST_F(BagExportRun, DemosFromBagGivesTheTrajectorysPoseOfEInV) {
   options.bags = {*dir_ / "a.bag", *dir_ / "b.bag"};
   options.out_dir = *dir_ / "demos";
   EXPECT_EQ(DemosFromBagCommand(options, out), kExitSuccess);
-  EXPECT_THAT(out.str(), HasSubstr("demo_01.csv: 30 poses over 2.9 s"));
+  EXPECT_THAT(out.str(), HasSubstr("demo_01.csv: 31 poses over 3 s"));
   const Demonstration d = ReadDemonstrationCsv(*dir_ / "demos" / "demo_00.csv");
   EXPECT_NE(ReadFile(*dir_ / "demos" / "demo_00.csv").find(kDemonstrationCsvHeader),
             std::string::npos);

@@ -54,7 +54,7 @@ std::unique_ptr<TempDir> CameraOutputsRun::dir_;
 TEST_F(CameraOutputsRun, TheVideoHoldsEveryCameraFrameAtTheCameraRate) {
   const Json timing = Json::parse(ReadFile(Out("timing.json")));
   const double camera_frames = timing.at("vision_stages").at("frames").get<double>();
-  EXPECT_EQ(camera_frames, 30.0);  // ticks at 0.001, 0.101, ..., 2.901 s
+  EXPECT_EQ(camera_frames, 31.0);  // ticks at 0, 0.1, ..., 3.0 s (the final state too)
   cv::VideoCapture video(Out("camera.avi").string(), cv::CAP_OPENCV_MJPEG);
   ASSERT_TRUE(video.isOpened());
   EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), camera_frames);
@@ -75,7 +75,7 @@ TEST_F(CameraOutputsRun, TheVideoHoldsEveryCameraFrameAtTheCameraRate) {
     }
     previous_band = band;
   }
-  EXPECT_EQ(decoded, 30);
+  EXPECT_EQ(decoded, 31);
 }
 
 // Each '00dc' chunk is one whole JPEG (SOI ... EOI) of the camera's size; libjpeg decodes every
@@ -85,11 +85,11 @@ TEST_F(CameraOutputsRun, EveryFrameIsAWholeJpegThatDecodesWithoutWarnings) {
   const std::string file = ReadFile(Out("camera.avi"));
   const auto avi = testing::ParseAvi(file);
   EXPECT_EQ(avi.riff_bytes + 8, file.size());
-  EXPECT_EQ(avi.total_frames, 30u);
+  EXPECT_EQ(avi.total_frames, 31u);
   EXPECT_EQ(avi.rate, 10u);
   EXPECT_EQ(avi.scale, 1u);
-  ASSERT_EQ(avi.chunks.size(), 30u);
-  ASSERT_EQ(avi.index.size(), 30u);
+  ASSERT_EQ(avi.chunks.size(), 31u);
+  ASSERT_EQ(avi.index.size(), 31u);
   ::testing::internal::CaptureStderr();
   for (std::size_t k = 0; k < avi.chunks.size(); ++k) {
     const auto* data = reinterpret_cast<const unsigned char*>(file.data()) + avi.chunks[k].data_at;
@@ -111,7 +111,7 @@ TEST_F(CameraOutputsRun, EveryFrameIsAWholeJpegThatDecodesWithoutWarnings) {
     for (cv::Mat frame; video.read(frame);) ++read;
   }
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
-  EXPECT_TRUE(read == 30 || read == 60) << read;  // FFmpeg's reader is optional in OpenCV
+  EXPECT_TRUE(read == 31 || read == 62) << read;  // FFmpeg's reader is optional in OpenCV
 }
 
 // A player's reader (OpenCV's FFmpeg backend, when OpenCV has it) sees what OpenCV's own does,
@@ -119,7 +119,7 @@ TEST_F(CameraOutputsRun, EveryFrameIsAWholeJpegThatDecodesWithoutWarnings) {
 TEST_F(CameraOutputsRun, FfmpegReadsTheSameFramesCountSizeAndRate) {
   cv::VideoCapture video(Out("camera.avi").string(), cv::CAP_FFMPEG);
   if (!video.isOpened()) GTEST_SKIP() << "this OpenCV has no FFmpeg backend";
-  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), 30.0);
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), 31.0);
   EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_WIDTH), 640.0);
   EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_HEIGHT), 480.0);
   EXPECT_NEAR(video.get(cv::CAP_PROP_FPS), 10.0, 1e-9);
@@ -130,20 +130,20 @@ TEST_F(CameraOutputsRun, FfmpegReadsTheSameFramesCountSizeAndRate) {
     EXPECT_LT(cv::norm(a, b, cv::NORM_L1) / static_cast<double>(a.total() * 3), 4.0)
         << "frame " << frames;
   }
-  EXPECT_EQ(frames, 30);
+  EXPECT_EQ(frames, 31);
 }
 
 TEST_F(CameraOutputsRun, SavedFramesAreNamedByTheirTimeAndDrawnAsInTheVideo) {
-  for (const char* name :
-       {"frame_000000_t0.001s.png", "frame_000010_t1.001s.png", "frame_000020_t2.001s.png"}) {
+  for (const char* name : {"frame_000000_t0.000s.png", "frame_000010_t1.000s.png",
+                           "frame_000020_t2.000s.png", "frame_000030_t3.000s.png"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(Out("frames") / name)) << name;
   }
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(Out("frames")),
                           std::filesystem::directory_iterator()),
-            3);
+            4);
   // Video frame 20 is saved frame 20 but for the JPEG's loss (quality 75, chroma at half
   // resolution: 4 grey levels on average, the image noise the most of it).
-  const cv::Mat saved = cv::imread((Out("frames") / "frame_000020_t2.001s.png").string());
+  const cv::Mat saved = cv::imread((Out("frames") / "frame_000020_t2.000s.png").string());
   cv::VideoCapture video(Out("camera.avi").string(), cv::CAP_OPENCV_MJPEG);
   cv::Mat frame;
   for (int k = 0; k <= 20; ++k) ASSERT_TRUE(video.read(frame));

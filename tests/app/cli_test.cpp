@@ -194,7 +194,7 @@ TEST(Cli, RunModePassiveRunsTheVehicleAloneForItsDuration) {
     EXPECT_NE(line.find(",nan,nan,"), std::string::npos) << line;
     ++rows;
   }
-  EXPECT_EQ(rows, 20);  // 10 Hz over 2 s
+  EXPECT_EQ(rows, 21);  // 10 Hz over 2 s: t = 0 (the initial state) to 1.9, and the end at 2.0
   // The resolved scenario names the shipped schema, so editors validate it.
   const std::string resolved = testing::ReadFile(out / "scenario.resolved.json");
   EXPECT_EQ(resolved.find("{\n  \"$schema\": \""), 0u) << resolved.substr(0, 200);

@@ -47,10 +47,10 @@ TEST(RenderCommand, TheFrameAtATimeIsTheOneRunSawThen) {
   run.progress = false;
   std::ostringstream sink;
   RunCommand(run, sink);
-  // Camera ticks every 0.1 s from the first step: frame 20 is taken at t = 2.001 s and is the
+  // Camera ticks every 0.1 s from the first step: frame 20 is taken at t = 2.000 s and is the
   // last one before 2.05 s; frame 5 differs from it (the vehicle and arm have moved).
-  const std::string saved_20 = ReadFile(dir / "run" / "frames" / "frame_000020_t2.001s.png");
-  const std::string saved_5 = ReadFile(dir / "run" / "frames" / "frame_000005_t0.501s.png");
+  const std::string saved_20 = ReadFile(dir / "run" / "frames" / "frame_000020_t2.000s.png");
+  const std::string saved_5 = ReadFile(dir / "run" / "frames" / "frame_000005_t0.500s.png");
   ASSERT_FALSE(saved_20.empty());
   EXPECT_NE(saved_20, saved_5);
   EXPECT_EQ(Render(scenario, 2.05, dir / "at_2.05.png"), saved_20);

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/ekf_slam.hpp"
+#include "core/navigator.hpp"
 #include "core/rng.hpp"
 
 namespace valvesim {

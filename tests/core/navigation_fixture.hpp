@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <functional>
 
-#include "core/ekf_slam.hpp"
+#include "core/navigator.hpp"
 #include "test_support.hpp"
 
 namespace valvesim::nav_test {

@@ -1,11 +1,12 @@
 // The navigation around the filter (core/navigator.cpp): the valve composition against the
 // panel geometry and finite differences, the handle-angle trackers, the detection tracker's
 // events and the Navigator through an occlusion.
+#include "core/navigator.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/ekf_slam.hpp"
 #include "navigation_fixture.hpp"
 #include "test_support.hpp"
 

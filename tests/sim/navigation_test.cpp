@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "core/ekf_slam.hpp"
+#include "core/navigator.hpp"
 #include "core/rng.hpp"
 #include "sim/detection_model.hpp"
 #include "sim/sensors.hpp"

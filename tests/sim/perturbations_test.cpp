@@ -81,7 +81,7 @@ TEST(Perturbations, CameraOcclusionCoversItsWindowWithStartAndEndEvents) {
   std::vector<std::int64_t> occluded;
   for (std::int64_t n = 0; n < 1000; ++n) {
     p.Update(n, Mat3::Identity(), &events);
-    if (p.camera_occluded()) occluded.push_back(n);
+    if (p.CameraOccludedAt(n)) occluded.push_back(n);
   }
   ASSERT_FALSE(occluded.empty());
   EXPECT_EQ(occluded.front(), 200);

@@ -17,7 +17,10 @@ TEST(Schedule, PeriodsAreWholeStepsOfTheRates) {
   EXPECT_EQ(schedule.period(Stage::kCamera), 200);
   EXPECT_EQ(schedule.period(Stage::kControl), 50);
   EXPECT_EQ(schedule.period(Stage::kTask), 50);
-  EXPECT_EQ(schedule.period(Stage::kMetrics), 100);
+  EXPECT_EQ(schedule.period(Stage::kMetrics), 1);  // running metrics and the outcome every step
+  EXPECT_EQ(schedule.log_period(), 100);           // a row every 100
+  EXPECT_TRUE(schedule.RowDue(200));
+  EXPECT_FALSE(schedule.RowDue(250));
 }
 
 TEST(Schedule, AStageRunsOnStepsThatAreMultiplesOfItsPeriod) {
@@ -33,8 +36,8 @@ TEST(Schedule, AStageRunsOnStepsThatAreMultiplesOfItsPeriod) {
 }
 
 TEST(Schedule, StageNamesFollowTheLoopOrder) {
-  const char* expected[] = {"perturbations", "hydrodynamics", "physics", "sensors", "camera",
-                            "navigation",    "control",       "task",    "metrics"};
+  const char* expected[] = {"sensors", "camera",        "navigation",    "task",   "control",
+                            "metrics", "perturbations", "hydrodynamics", "physics"};
   for (int i = 0; i < kNumStages; ++i) EXPECT_STREQ(StageName(static_cast<Stage>(i)), expected[i]);
 }
 
