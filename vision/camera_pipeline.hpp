@@ -1,5 +1,5 @@
 #pragma once
-// The camera tick's hook for the loop (docs/architecture.md, loop step 5), in two layers:
+// The camera tick's hook for the loop (docs/architecture.md, loop stage 2), in two layers:
 //   VisionPipeline  an image (any source: rendered, a photograph) -> panel pose + valve angles;
 //   CameraPipeline  a SceneState -> rendered frame -> seeded blur/noise -> VisionPipeline.
 // Both are built once per run (template features, GL context) and reuse their buffers.
