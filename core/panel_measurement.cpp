@@ -14,18 +14,6 @@ Eigen::RowVector3d HeadingGradient(const Vec3& z_W) {
 
 }  // namespace
 
-Mat3 PanelRotation(double heading_rad) {
-  const Vec3 z_P_W(std::cos(heading_rad), std::sin(heading_rad), 0.0);
-  const Vec3 y_P_W = Vec3::UnitZ();
-  Mat3 R;
-  R.col(0) = y_P_W.cross(z_P_W);
-  R.col(1) = y_P_W;
-  R.col(2) = z_P_W;
-  return R;
-}
-
-double PanelHeading(const Mat3& R_WP) { return std::atan2(R_WP(1, 2), R_WP(0, 2)); }
-
 PanelMeasurement MakePanelMeasurement(const PanelDetection& d, const Pose3& X_BC, const Mat3& R_WB,
                                       double imu_var, double cov_scale) {
   const Mat3& R_BC = X_BC.linear();

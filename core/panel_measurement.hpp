@@ -4,17 +4,12 @@
 // (p_BP_B, heading of z_P) with the covariance of its error.
 #include "core/detection.hpp"
 #include "core/frames.hpp"
+#include "core/panel_model.hpp"
 
 namespace valvesim {
 
 using Vec4 = Eigen::Vector4d;
 using Mat4 = Eigen::Matrix4d;
-
-/// R_WP of a vertical panel whose z_P points at `heading_rad` (from north towards east), y_P
-/// down: equal to PanelParams::R_WP() at heading_deg = RadToDeg(heading_rad).
-Mat3 PanelRotation(double heading_rad);
-/// Heading of the horizontal projection of z_P = R_WP.col(2) (its tilt is ignored).
-double PanelHeading(const Mat3& R_WP);
 
 /// A panel detection turned into the filter's measurement, with the covariance of its error.
 struct PanelMeasurement {

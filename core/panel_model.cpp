@@ -13,9 +13,8 @@ std::vector<ValveParams> DefaultValves() {
   return v;
 }
 
-Mat3 PanelParams::R_WP() const {
-  const double h = DegToRad(heading_deg);
-  const Vec3 z_P_W(std::cos(h), std::sin(h), 0.0);
+Mat3 PanelRotation(double heading_rad) {
+  const Vec3 z_P_W(std::cos(heading_rad), std::sin(heading_rad), 0.0);
   const Vec3 y_P_W = Vec3::UnitZ();
   Mat3 R;
   R.col(0) = y_P_W.cross(z_P_W);
@@ -23,6 +22,10 @@ Mat3 PanelParams::R_WP() const {
   R.col(2) = z_P_W;
   return R;
 }
+
+double PanelHeading(const Mat3& R_WP) { return std::atan2(R_WP(1, 2), R_WP(0, 2)); }
+
+Mat3 PanelParams::R_WP() const { return PanelRotation(DegToRad(heading_deg)); }
 
 Pose3 PanelParams::X_WP() const { return MakePose(R_WP(), position_W_m); }
 

@@ -11,6 +11,12 @@
 
 namespace valvesim {
 
+/// R_WP of a vertical panel whose z_P points at `heading_rad` (from north towards east), y_P
+/// down: equal to PanelParams::R_WP() at heading_deg = RadToDeg(heading_rad).
+Mat3 PanelRotation(double heading_rad);
+/// Heading of the horizontal projection of z_P = R_WP.col(2) (its tilt is ignored).
+double PanelHeading(const Mat3& R_WP);
+
 struct ValveParams {
   Eigen::Vector2d position_P_m = Eigen::Vector2d::Zero();  // stem axis on the face, (x, y) in P
   double initial_angle_deg = 0.0;                          // cross-bar angle from x_P about z_P
