@@ -149,6 +149,7 @@ Json VisionTimingJson(const RenderedPerception* perception) {
   j["frames"] = t.frames;
   j["tracked_frames"] = t.tracked_frames;
   j["full_frame_searches"] = t.full_frame_searches;
+  j["region_renders"] = t.region_renders;
   return j;
 }
 
@@ -217,6 +218,8 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   camera_outputs.MeasureWith(&clock);
   std::optional<BagExport> bag;
   if (!options.bag.empty()) bag.emplace(options.bag, scenario, &recorder);
+  // Frames that no video, saved frame or bag keeps need only what vision reads of them.
+  if (camera) camera->RenderOnlyWhatVisionReads(!camera_outputs.active() && !bag);
   RunObserver* observer = bag ? static_cast<RunObserver*>(&*bag) : &recorder;
   const EpisodeSpec episode{
       .mode = passive ? EpisodeSpec::Mode::kPassive : EpisodeSpec::Mode::kReproduce,

@@ -21,6 +21,9 @@ class RenderedPerception final : public Perception {
   /// The detector's failed check (vision/detector_checks.hpp) in the last frame.
   std::string MissReason() const override { return pipeline_.MissReason(); }
 
+  /// Render only what vision reads (CameraPipeline::RenderOnlyWhatVisionReads): for runs whose
+  /// frames nobody keeps.
+  void RenderOnlyWhatVisionReads(bool on) { pipeline_.RenderOnlyWhatVisionReads(on); }
   /// Per-stage vision timing, measured with `clock` (which must outlive this object).
   void MeasureWith(WallClock* clock);
   const VisionTimings& timings() const { return pipeline_.timings(); }

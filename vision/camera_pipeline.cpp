@@ -103,7 +103,11 @@ CameraPipeline::CameraPipeline(const Scenario& scenario, const cv::Mat& template
 std::optional<PanelDetection> CameraPipeline::Process(const SceneState& scene,
                                                       const std::optional<Pose3>& prior_X_CP) {
   StageTimer timer(&clock_, &timings_);
-  bgra_ = renderer_.RenderBgra(scene);
+  std::optional<cv::Rect> region;
+  if (regions_ && prior_X_CP && !noise_.enabled()) {
+    region = vision_.detector().TrackingRegion(*prior_X_CP);
+  }
+  bgra_ = region ? renderer_.RenderBgra(scene, *region) : renderer_.RenderBgra(scene);
   // Without noise, vision reads the renderer's buffer as it is (grey straight from BGRA: the
   // same values as through BGR) and the BGR frame is made only if someone asks for it.
   frame_ready_ = noise_.enabled();
@@ -113,7 +117,16 @@ std::optional<PanelDetection> CameraPipeline::Process(const SceneState& scene,
   occluders_ = ArmOccluders(arm_, camera_, scene.q_arm);
   std::optional<PanelDetection> d =
       vision_.Analyze(frame_ready_ ? frame_ : bgra_, prior_X_CP, &timer, occluders_);
+  if (region && !vision_.detector().diagnostics().tracked) {
+    // Tracking failed and the search went on over a frame drawn only in the region: draw all
+    // of it and search again, as without regions.
+    bgra_ = renderer_.RenderBgra(scene);
+    timer.Lap(VisionStage::kRender);
+    d = vision_.Analyze(bgra_, prior_X_CP, &timer, occluders_);
+    region.reset();
+  }
   ++timings_.frames;
+  timings_.region_renders += region ? 1 : 0;
   const DetectorDiagnostics& diag = vision_.detector().diagnostics();
   timings_.tracked_frames += diag.tracked ? 1 : 0;
   timings_.full_frame_searches += diag.tracked ? 0 : 1;

@@ -78,6 +78,12 @@ class CameraPipeline {
 
   /// Per-stage timing from now on (an empty function switches it off).
   void SetClock(SecondsClock clock) { clock_ = std::move(clock); }
+  /// With a prior and no image noise, render only the region tracking reads
+  /// (PanelDetector::TrackingRegion), and the whole frame again only if tracking fails: the
+  /// same detections for less render (llvmpipe shades only the region). frame() then shows
+  /// the scene only where vision read it, so leave this off (the default) when frames are
+  /// saved, filmed or exported.
+  void RenderOnlyWhatVisionReads(bool on) { regions_ = on; }
   const VisionTimings& timings() const { return timings_; }
   /// The last frame as the detector saw it (BGR, after noise; converted from the renderer's
   /// buffer on the first call after Process when there is no noise).
@@ -95,6 +101,7 @@ class CameraPipeline {
   VisionTimings timings_;
   cv::Mat frame_;
   bool frame_ready_ = false;  // frame_ holds the last Process's frame
+  bool regions_ = false;      // RenderOnlyWhatVisionReads
   cv::Mat bgra_;              // header over the renderer's buffer (the last frame, no noise)
   ArmParams arm_;             // for ArmOccluders
   CameraParams camera_;       // ... (the mount)

@@ -197,21 +197,33 @@ double PanelDetector::AgreementWithAcquisition(const Eigen::Matrix3d& H_image_P)
   return acquired_P_.empty() ? 0.0 : static_cast<double>(agree) / acquired_P_.size();
 }
 
+cv::Rect PanelDetector::PredictedRegion(const Pose3& prior) const {
+  const std::vector<cv::Point2d> c = ProjectFaceCorners(prior, vision_.roi_margin);
+  if (c.empty()) return {};
+  std::vector<cv::Point2f> cf(c.begin(), c.end());
+  return cv::boundingRect(cf) & cv::Rect(0, 0, camera_.width_px, camera_.height_px);
+}
+
+std::optional<cv::Rect> PanelDetector::TrackingRegion(const Pose3& prior_X_CP) const {
+  const cv::Rect r = PredictedRegion(prior_X_CP);
+  if (r.width < kMinPredictedSide_px || r.height < kMinPredictedSide_px) return std::nullopt;
+  return r;
+}
+
 std::optional<PanelDetection> PanelDetector::Attempt(const cv::Mat& gray,
                                                      const std::optional<Pose3>& prior,
                                                      Search search, StageTimer* timer) {
   search_around_.reset();
-  const cv::Rect full(0, 0, gray.cols, gray.rows);
-  cv::Rect roi = full;
+  cv::Rect roi(0, 0, gray.cols, gray.rows);
   if (prior) {
-    const std::vector<cv::Point2d> c = ProjectFaceCorners(*prior, vision_.roi_margin);
-    if (c.empty()) return Reject(DetectorCheck::kPredictedInView, 0.0, kMinPredictedSide_px);
-    std::vector<cv::Point2f> cf(c.begin(), c.end());
-    roi = cv::boundingRect(cf) & full;
-    if (roi.width < kMinPredictedSide_px || roi.height < kMinPredictedSide_px) {
-      return Reject(DetectorCheck::kPredictedInView, std::min(roi.width, roi.height),
+    const cv::Rect predicted = PredictedRegion(*prior);
+    if (predicted.empty())
+      return Reject(DetectorCheck::kPredictedInView, 0.0, kMinPredictedSide_px);
+    if (predicted.width < kMinPredictedSide_px || predicted.height < kMinPredictedSide_px) {
+      return Reject(DetectorCheck::kPredictedInView, std::min(predicted.width, predicted.height),
                     kMinPredictedSide_px);
     }
+    roi = predicted;
   }
   diag_.roi = roi;
   ExtractFrameFeatures(gray, roi, search);

@@ -83,6 +83,11 @@ class PanelDetector {
   /// Image positions (px) of the face corners (top-left, top-right, bottom-right,
   /// bottom-left as seen from the front) for a pose; for ROIs and drawing.
   std::vector<cv::Point2d> ProjectFaceCorners(const Pose3& X_CP, double grow = 0.0) const;
+  /// The region a tracking attempt on `prior_X_CP` reads: the predicted face grown by
+  /// vision.roi_margin, clipped to the image; empty when the prediction is out of view or too
+  /// small to track. Detect on a prior reads nothing outside it until it falls back to a
+  /// whole-frame search (diagnostics().tracked false).
+  std::optional<cv::Rect> TrackingRegion(const Pose3& prior_X_CP) const;
 
  private:
   enum class Search {
@@ -91,6 +96,8 @@ class PanelDetector {
     kRefine,   // around an acquisition's pose, guided matching, ORB with vision.frame_levels
   };
   /// One search; an acquisition sets search_around_ when a refining search should follow.
+  // The predicted face grown by vision.roi_margin, clipped to the image (empty: out of view).
+  cv::Rect PredictedRegion(const Pose3& prior) const;
   std::optional<PanelDetection> Attempt(const cv::Mat& gray, const std::optional<Pose3>& prior,
                                         Search search, StageTimer* timer);
   void ExtractFrameFeatures(const cv::Mat& gray, const cv::Rect& roi, Search search);

@@ -282,7 +282,9 @@ struct Renderer::Impl {
     glUniform1f(p.cos_cone, float(std::cos(DegToRad(c.lamp_cone_deg))));
   }
 
-  void Draw(const SceneState& scene) {
+  // scissor: the whole buffer is cleared (llvmpipe's fast clear), then only the scissor box
+  // drawn.
+  void Draw(const SceneState& scene, bool scissor = false) {
     const Pose3 X_WC = scene.X_WB * scenario.camera.X_BC();
     const Pose3 X_CW = X_WC.inverse();
     ComputeAnchorPoses(scenario, scene, &poses);
@@ -293,6 +295,7 @@ struct Renderer::Impl {
     glEnable(GL_CULL_FACE);  // closed meshes: their back faces are hidden anyway
     glClearColor(float(w.x()), float(w.y()), float(w.z()), 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (scissor) glEnable(GL_SCISSOR_TEST);
     // One program per material kind (a uniform branch around texture() makes llvmpipe
     // sample every pixel), switched only where the front-to-back order changes material.
     const Program* current = nullptr;
@@ -317,6 +320,7 @@ struct Renderer::Impl {
       glDrawElements(GL_TRIANGLES, meshes[i].count, GL_UNSIGNED_INT, nullptr);
     }
     glBindVertexArray(0);
+    glDisable(GL_SCISSOR_TEST);
     glFinish();
   }
 };
@@ -331,9 +335,21 @@ Renderer::~Renderer() = default;
 
 const cv::Mat& Renderer::RenderBgra(const SceneState& scene) {
   impl_->context.MakeCurrent();
+  glDisable(GL_SCISSOR_TEST);
   impl_->Draw(scene);
   impl_->bgra = cv::Mat(impl_->context.height(), impl_->context.width(), CV_8UC4,
                         const_cast<std::uint8_t*>(impl_->context.pixels()));
+  return impl_->bgra;
+}
+
+const cv::Mat& Renderer::RenderBgra(const SceneState& scene, const cv::Rect& region) {
+  const int width = impl_->context.width(), height = impl_->context.height();
+  const cv::Rect r = region & cv::Rect(0, 0, width, height);
+  impl_->context.MakeCurrent();
+  // GL's window y runs up from the bottom row; the buffer's row 0 is the top (OSMESA_Y_UP 0).
+  glScissor(r.x, height - r.y - r.height, r.width, r.height);
+  impl_->Draw(scene, /*scissor=*/true);
+  impl_->bgra = cv::Mat(height, width, CV_8UC4, const_cast<std::uint8_t*>(impl_->context.pixels()));
   return impl_->bgra;
 }
 

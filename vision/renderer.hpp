@@ -36,6 +36,11 @@ class Renderer {
   /// As Render, but the GL framebuffer itself, BGRA 8UC4 (no conversion; what vision needs
   /// when the frame is not degraded). Valid until the next Render or RenderBgra.
   const cv::Mat& RenderBgra(const SceneState& scene);
+  /// As RenderBgra, but the scene is drawn only in `region` (image coordinates, clipped to the
+  /// image), each pixel exactly as a full render draws it (a GL scissor: rasterisation does not
+  /// change); outside it the frame is the water's clear colour. For vision that reads only the
+  /// region (tracking on a prior).
+  const cv::Mat& RenderBgra(const SceneState& scene, const cv::Rect& region);
 
   /// Camera pose in W for this scene.
   Pose3 X_WC(const SceneState& scene) const;

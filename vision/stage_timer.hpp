@@ -28,6 +28,7 @@ struct VisionTimings {
   std::int64_t frames = 0;
   std::int64_t tracked_frames = 0;
   std::int64_t full_frame_searches = 0;
+  std::int64_t region_renders = 0;  // frames drawn only where tracking reads (CameraPipeline)
   double total() const;
 };
 

@@ -225,6 +225,40 @@ TEST_F(PanelDetectorTest, SameFrameSameDetection) {
   EXPECT_EQ(cv::norm(a.frame(), b.frame(), cv::NORM_INF), 0.0);
 }
 
+// Drawing only the region tracking reads gives the detections a whole frame gives, bit for
+// bit: the region's pixels are the full render's, and a failed track draws the frame again.
+TEST_F(PanelDetectorTest, RenderingOnlyTheTrackedRegionChangesNoDetection) {
+  const Scenario& s = *scenario_;
+  Rng rng(17, "panel_detector_regions");
+  CameraPipeline whole(s), regions(s);
+  regions.RenderOnlyWhatVisionReads(true);
+  int frames = 0, detected = 0;
+  for (int i = 0; i < 24; ++i) {
+    const Pose3 X_WC = RandomCameraPose(s, rng, 0.8, 2.5, 35.0);
+    const SceneState scene = SceneForCamera(s, X_WC, RandomAngles(rng, s.panel.valves.size()));
+    const Pose3 X_CP = X_WC.inverse() * s.panel.X_WP();
+    // Priors from good (1 cm) to lost (0.4 m off: tracking fails, the fallback searches).
+    const double off_m = i % 4 == 3 ? 0.4 : 0.01;
+    const Pose3 prior = MakePose(Mat3::Identity(), Vec3(off_m, -off_m, 0.0)) * X_CP;
+    const auto a = whole.Process(scene, prior);
+    const auto b = regions.Process(scene, prior);
+    ++frames;
+    ASSERT_EQ(a.has_value(), b.has_value()) << "frame " << i;
+    EXPECT_EQ(whole.diagnostics().tracked, regions.diagnostics().tracked) << "frame " << i;
+    if (!a) continue;
+    ++detected;
+    EXPECT_TRUE(a->X_CP.matrix() == b->X_CP.matrix()) << "frame " << i;
+    EXPECT_TRUE(a->cov_CP == b->cov_CP) << "frame " << i;
+    EXPECT_EQ(a->inliers, b->inliers) << "frame " << i;
+    EXPECT_EQ(a->valve_angle_rad, b->valve_angle_rad) << "frame " << i;
+  }
+  EXPECT_GE(detected, 20);
+  // Most frames were drawn in their region only; the lost priors' were drawn twice.
+  EXPECT_GE(regions.timings().region_renders, 12);
+  EXPECT_LT(regions.timings().region_renders, frames);
+  EXPECT_EQ(whole.timings().region_renders, 0);
+}
+
 TEST_F(PanelDetectorTest, CovarianceIsConsistentWithTheErrors) {
   // Normalised estimation error squared over the random poses: with a consistent covariance
   // its mean is about 6 (the dimension); far above means overconfident.

@@ -92,6 +92,32 @@ TEST_F(RendererTest, SameSceneSamePixels) {
   EXPECT_EQ(cv::norm(a, other.Render(scene), cv::NORM_INF), 0.0);
 }
 
+TEST_F(RendererTest, ARegionIsDrawnAsTheWholeFrameDrawsIt) {
+  const Scenario& s = *scenario_;
+  const SceneState scene = SceneForCamera(s, Frontal(1.2), {0.3, 1.1, 2.0, 2.7});
+  const cv::Mat whole = renderer_->RenderBgra(scene).clone();
+  // Another scene in between, then the region only: inside it the pixels are the whole
+  // frame's; outside, the water's clear colour.
+  renderer_->RenderBgra(SceneForCamera(s, Frontal(2.0), {}));
+  const cv::Rect region(150, 90, 260, 200);
+  const cv::Mat part = renderer_->RenderBgra(scene, region).clone();
+  EXPECT_EQ(cv::norm(part(region), whole(region), cv::NORM_INF), 0.0);
+  const cv::Vec4b water = part.at<cv::Vec4b>(0, 0);
+  int outside_not_water = 0, outside = 0;
+  for (int v = 0; v < part.rows; ++v) {
+    for (int u = 0; u < part.cols; ++u) {
+      if (region.contains(cv::Point(u, v))) continue;
+      ++outside;
+      outside_not_water += part.at<cv::Vec4b>(v, u) != water ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(outside_not_water, 0) << "of " << outside;
+  EXPECT_GT(cv::norm(part, whole, cv::NORM_L1), 0.0);  // the panel outside the region is gone
+  // Clipped to the image, and a whole render after it is whole again.
+  renderer_->RenderBgra(scene, cv::Rect(600, 400, 200, 200));
+  EXPECT_EQ(cv::norm(renderer_->RenderBgra(scene), whole, cv::NORM_INF), 0.0);
+}
+
 TEST_F(RendererTest, ArmInFrontOccludesThePanel) {
   const Scenario& s = *scenario_;
   const Pose3 X_WC = Frontal(1.0);
