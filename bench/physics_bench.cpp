@@ -5,6 +5,7 @@
 
 #include "core/arm_ik.hpp"
 #include "sim/world.hpp"
+#include "support/nominal_grasp.hpp"
 
 namespace valvesim {
 namespace {

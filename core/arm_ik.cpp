@@ -5,8 +5,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/scenario.hpp"
-
 namespace valvesim {
 namespace {
 
@@ -378,18 +376,6 @@ Pose3 NominalHoverX_WB(const ArmParams& arm, const PanelParams& panel, int valve
   const Pose3 X_WV = panel.X_WP() * panel.X_PV(valve_index, 0.0);
   const Pose3 X_BE_grasp = X_BE(arm, NominalGraspJoints(0.0, grasp_elevation_rad));
   return X_WV * X_BE_grasp.inverse();
-}
-
-void StartAtNominalGrasp(Scenario* s, int valve_index, double valve_angle_rad,
-                         double roll_offset_rad) {
-  const Pose3 X_WB = NominalHoverX_WB(s->arm, s->panel, valve_index);
-  s->vehicle.initial_position_W_m = X_WB.translation();
-  s->vehicle.initial_rpy_deg = RpyFromRotation(X_WB.linear()) * RadToDeg(1.0);
-  const ArmJoints q = NominalGraspJoints(valve_angle_rad);
-  s->arm.slew.initial_rad = q[0];
-  s->arm.elevation.initial_rad = q[1];
-  s->arm.elbow.initial_rad = q[2];
-  s->arm.roll.initial_rad = q[3] + roll_offset_rad;
 }
 
 }  // namespace valvesim

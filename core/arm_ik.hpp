@@ -132,11 +132,4 @@ Pose3 NominalHoverX_WB(const ArmParams& arm, const PanelParams& panel, int valve
 ArmJoints NominalGraspJoints(double valve_angle_rad,
                              double grasp_elevation_rad = kNominalGraspElevation_rad);
 
-struct Scenario;
-/// Starts `s` at the nominal grasp of valve `valve_index` (cross-bar angle 0 unless given): the
-/// vehicle at NominalHoverX_WB, the arm at NominalGraspJoints, roll + roll_offset_rad. The
-/// demanding configuration (arm stretched, E on the handle) of several tests and benchmarks.
-void StartAtNominalGrasp(Scenario* s, int valve_index, double valve_angle_rad = 0.0,
-                         double roll_offset_rad = 0.0);
-
 }  // namespace valvesim

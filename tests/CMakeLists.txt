@@ -5,7 +5,7 @@ add_library(valvesim_test_support INTERFACE)
 target_include_directories(valvesim_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(valvesim_test_support INTERFACE
   VALVESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(valvesim_test_support INTERFACE GTest::gtest GTest::gtest_main)
+target_link_libraries(valvesim_test_support INTERFACE GTest::gtest GTest::gtest_main valvesim_testbed)
 
 function(valvesim_add_tests folder library)
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)

@@ -1,6 +1,6 @@
 #pragma once
 // The controller's test rig: the hierarchical controller in closed loop with the kinematic
-// plant (core/kinematic_plant.hpp), shared by the controller's and the keep-out's tests.
+// plant (tests/support/kinematic_plant.hpp), shared by the controller's and the keep-out's tests.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,8 +11,8 @@
 #include "core/arm_ik.hpp"
 #include "core/hierarchical_controller.hpp"
 #include "core/keep_out.hpp"
-#include "core/kinematic_plant.hpp"
 #include "core/panel_model.hpp"
+#include "support/kinematic_plant.hpp"
 
 namespace valvesim {
 

@@ -13,9 +13,9 @@
 #include "allocation_counter.hpp"  // the hot paths allocate nothing
 #include "core/arm_ik.hpp"
 #include "core/hierarchical_controller.hpp"
-#include "core/kinematic_plant.hpp"
 #include "core/panel_model.hpp"
 #include "core/teleop.hpp"
+#include "support/kinematic_plant.hpp"
 
 namespace valvesim {
 namespace {

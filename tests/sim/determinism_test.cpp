@@ -8,6 +8,7 @@
 #include "core/arm_ik.hpp"
 #include "physics_test_support.hpp"
 #include "sim/world.hpp"
+#include "support/nominal_grasp.hpp"
 
 namespace valvesim {
 namespace {

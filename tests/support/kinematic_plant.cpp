@@ -1,4 +1,4 @@
-#include "core/kinematic_plant.hpp"
+#include "support/kinematic_plant.hpp"
 
 #include <algorithm>
 #include <cmath>
