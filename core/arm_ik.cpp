@@ -143,7 +143,8 @@ ArmIk::ArmIk(const ArmParams& arm) : arm_(arm) {
   for (int i = 0; i < 3; ++i) {
     continuous_[i] = joints[i]->continuous;
     lo_[i] = continuous_[i] ? -kInf : joints[i]->min_rad;
-    hi_[i] = continuous_[i] ? kInf : joints[i]->max_rad;
+    // clang-tidy 14 takes the infinity constant for a narrowing double -> double.
+    hi_[i] = continuous_[i] ? kInf : joints[i]->max_rad;  // NOLINT(bugprone-narrowing-conversions)
   }
   o1_ = {arm.elevation_offset_m.x(), arm.elevation_offset_m.z()};
   o2_ = {arm.elbow_offset_m.x(), arm.elbow_offset_m.z()};

@@ -117,7 +117,9 @@ class AttractorSolver {
     std::size_t next = 0;
     for (int k = 0; k < N_; ++k) {
       const Vec6 B = target(k);
-      while (next < nearest_.size() && nearest_[next] == k) at_centres.row(next++) = B.transpose();
+      while (next < nearest_.size() && nearest_[next] == k) {
+        at_centres.row(static_cast<Eigen::Index>(next++)) = B.transpose();
+      }
       const double* h = H_.row(k);
       const int first = H_.first(k);
       Vec6 r = B;
@@ -156,7 +158,7 @@ std::vector<Mat6> ResidualCovariances(const LearningData& data, const Basis& H, 
     for (int j = 0; j < H.width(); ++j) {
       const double h = row[j];
       if (h == 0.0) continue;
-      const auto i = static_cast<std::size_t>(H.first(k) + j);
+      const std::size_t i = static_cast<std::size_t>(H.first(k)) + static_cast<std::size_t>(j);
       const Vec6 e = s.y - MU.row(static_cast<Eigen::Index>(i)).transpose();
       S[i].noalias() += h * (s.y_cov + e * e.transpose());
       wsum[i] += h;
@@ -210,7 +212,8 @@ Matrix RefitAttractors(const LearningData& data, const Basis& H, const std::vect
     const double* row = H.row(k);
     Mat6 Keff = Mat6::Zero();
     for (int j = 0; j < H.width(); ++j) {
-      if (row[j] != 0.0) Keff += row[j] * Kp[static_cast<std::size_t>(H.first(k) + j)];
+      if (row[j] != 0.0)
+        Keff += row[j] * Kp[static_cast<std::size_t>(H.first(k)) + static_cast<std::size_t>(j)];
     }
     return Vec6(s.xdd + kv * s.xd + Keff * s.x);
   };

@@ -27,7 +27,7 @@ std::string BodyPartName(int part) {
 
 ContactMonitor::ContactMonitor(double event_impulse_Ns, int num_valves)
     : threshold_Ns_(event_impulse_Ns), num_fixed_(1 + num_valves) {
-  const auto n = static_cast<std::size_t>(kNumRobotParts * num_fixed_);
+  const auto n = static_cast<std::size_t>(kNumRobotParts) * static_cast<std::size_t>(num_fixed_);
   step_impulse_Ns_.assign(n, 0.0);
   peak_Ns_.assign(n, 0.0);
   start_s_.assign(n, 0.0);

@@ -70,6 +70,12 @@ add_test(NAME format.clang_format
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(format.clang_format PROPERTIES LABELS scripts)
 
+# clang-tidy's small check set (.clang-tidy) on core/ and sim/, clean.
+add_test(NAME tidy.clang_tidy
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/tidy_test.py
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(tidy.clang_tidy PROPERTIES LABELS scripts PROCESSORS 2 TIMEOUT 900)
+
 # The sweep and gate scripts (scripts/sweep*.py, scripts/regress*.py), without the executable.
 foreach(_name sweep_spec sweep_stats sweep_runner regress_compare plot_sweep)
   add_test(NAME scripts.${_name}
