@@ -14,10 +14,9 @@
 
 #include "core/arm_model.hpp"
 #include "core/frames.hpp"
+#include "core/named_vector.hpp"
 
 namespace valvesim {
-
-using ArmJoints = Eigen::Vector4d;
 
 /// Pose of the arm base A in the body frame B.
 Pose3 X_BA(const ArmParams& arm);

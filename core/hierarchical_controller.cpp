@@ -149,7 +149,8 @@ void HierarchicalController::KeepOut(const DesiredEePose& target, const ArmJoint
   // joints' servos move about straight in joint space).
   double arm = std::numeric_limits<double>::infinity();
   for (const double f : {0.25, 0.5, 0.75, 1.0}) {
-    arm = std::min(arm, ArmFaceClearance_m(arm_, *target.X_BF, q + f * (plan->q_target - q)));
+    arm = std::min(arm,
+                   ArmFaceClearance_m(arm_, *target.X_BF, ArmJoints(q + f * (plan->q_target - q))));
   }
   plan->face_clearance_m = std::min(hull, arm);
   const double needed =
@@ -176,7 +177,7 @@ BodyVelocity HierarchicalController::Saturate(const BodyVelocity& nu) const {
   const double scale = std::max(
       {1.0, std::abs(nu[0]) / params_.max_surge_m_s, std::abs(nu[1]) / params_.max_sway_m_s,
        std::abs(nu[2]) / params_.max_heave_m_s, std::abs(nu[3]) / params_.max_yaw_rate_rad_s});
-  return nu / scale;
+  return BodyVelocity(nu / scale);
 }
 
 ControllerOutput HierarchicalController::Step(const DesiredEePose& target, const ArmJoints& q,

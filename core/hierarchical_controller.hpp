@@ -66,8 +66,6 @@ enum class ControlLevel { kArm, kVehicleReach, kVehicleAlign, kBackOff };
 /// "arm", "vehicle_reach", "vehicle_align", "back_off".
 const char* ControlLevelName(ControlLevel level);
 
-using BodyVelocity = Eigen::Vector4d;  // (u, v, w [m/s], r [rad/s]) in B
-
 struct DesiredEePose {
   Pose3 X_BE = Pose3::Identity();  // desired pose of E in B (position and orientation)
   bool align_approach = true;      // use the vehicle to align z_E with X_BE's z axis

@@ -17,13 +17,13 @@
 #include <vector>
 
 #include "core/frames.hpp"
+#include "core/named_vector.hpp"
 #include "core/vehicle_model.hpp"
 
 namespace valvesim {
 
-/// Controlled wrench (X, Y, Z, N): surge force, sway force, heave force (N, B axes) and yaw
-/// moment about z_B (N m), about the B origin.
-using Wrench4 = Eigen::Vector4d;
+// Wrench4 (core/named_vector.hpp): the controlled wrench (X, Y, Z, N), surge, sway and heave
+// forces (N, B axes) and the yaw moment about z_B (N m), about the B origin.
 
 /// Thrust (N) of a thruster commanded with u (clamped to [-1, 1]): max_thrust_N * u |u|.
 double ThrustFromCommand(double u, double max_thrust_N);

@@ -31,7 +31,8 @@ void VelocityController::Reset() {
   has_last_ = false;
 }
 
-Wrench4 VelocityController::Update(const Vec4& nu_ref, const Vec4& nu, double dt_s) {
+Wrench4 VelocityController::Update(const BodyVelocity& nu_ref, const BodyVelocity& nu,
+                                   double dt_s) {
   Wrench4 tau;
   for (int i = 0; i < 4; ++i) {
     const double e = nu_ref[i] - nu[i];
@@ -55,8 +56,8 @@ Wrench4 VelocityController::Update(const Vec4& nu_ref, const Vec4& nu, double dt
 StationKeepingController::StationKeepingController(const StationKeepingParams& params)
     : gain_(FromVector(params.gain_1_s)), max_(FromVector(params.max_velocity)) {}
 
-Vec4 StationKeepingController::Update(const Pose3& X_WB, const Vec3& p_WB_des_W,
-                                      double yaw_des_rad) const {
+BodyVelocity StationKeepingController::Update(const Pose3& X_WB, const Vec3& p_WB_des_W,
+                                              double yaw_des_rad) const {
   const Mat3 R_WB = X_WB.linear();
   const Vec3 e_B = R_WB.transpose() * (p_WB_des_W - X_WB.translation());
   Vec3 v = gain_.head<3>().cwiseProduct(e_B);
@@ -67,7 +68,7 @@ Vec4 StationKeepingController::Update(const Pose3& X_WB, const Vec3& p_WB_des_W,
   v *= scale;
   const double yaw = RpyFromRotation(R_WB).z();
   const double r = std::clamp(gain_[3] * WrapAngle(yaw_des_rad - yaw), -max_[3], max_[3]);
-  return Vec4(v.x(), v.y(), v.z(), r);
+  return BodyVelocity(v.x(), v.y(), v.z(), r);
 }
 
 }  // namespace valvesim

@@ -97,7 +97,7 @@ class VelocityController {
   /// B origin, each axis within +-max_wrench. Anti-windup: the integral of an axis is frozen
   /// while its output is saturated in the direction of its error, and its contribution is
   /// clamped to max_wrench. Precondition: dt_s > 0.
-  Wrench4 Update(const Vec4& nu_ref, const Vec4& nu, double dt_s);
+  Wrench4 Update(const BodyVelocity& nu_ref, const BodyVelocity& nu, double dt_s);
 
   const Vec4& integral() const { return integral_; }
 
@@ -105,7 +105,7 @@ class VelocityController {
   Vec4 kp_, ki_, kd_, max_;
   Vec4 lin_, quad_;  // damping of (u, v, w, r) for the feedforward (zero when disabled)
   Vec4 integral_ = Vec4::Zero();
-  Vec4 last_nu_ = Vec4::Zero();
+  BodyVelocity last_nu_;
   bool has_last_ = false;
 };
 
@@ -117,7 +117,7 @@ class StationKeepingController {
   /// p_WB_des_W (B origin, W, m) and heading yaw_des_rad. The position error is rotated into
   /// B; the translational command is scaled as a whole (direction kept) to respect the
   /// limits, the yaw command is clamped on its own.
-  Vec4 Update(const Pose3& X_WB, const Vec3& p_WB_des_W, double yaw_des_rad) const;
+  BodyVelocity Update(const Pose3& X_WB, const Vec3& p_WB_des_W, double yaw_des_rad) const;
 
  private:
   Vec4 gain_, max_;

@@ -265,7 +265,7 @@ void Simulation::ControlStage() {
   world_.SetJointTargets(cmd->q_target);
   if (cmd->gripper == GripperCommand::kClose) world_.CloseGripper();
   if (cmd->gripper == GripperCommand::kOpen) world_.OpenGripper();
-  Vec4 nu_meas;
+  BodyVelocity nu_meas;
   nu_meas << record_.X_WB_est.linear().transpose() * record_.v_WB_W_est, record_.yaw_rate_est_rad_s;
   record_.wrench_B = velocity_controller_.Update(cmd->nu_B, nu_meas, control_dt_s_);
   world_.RequestBodyWrench(record_.wrench_B);

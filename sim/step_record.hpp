@@ -54,7 +54,7 @@ struct StepRecord {
   bool task_ticked = false;  // the task stage ran on this step
 
   // kControl: the body wrench the velocity PID asked for on the latest control tick.
-  Vec4 wrench_B = Vec4::Zero();  // (X, Y, Z [N], N [N m])
+  Wrench4 wrench_B;  // (X, Y, Z [N], N [N m])
 
   // kMetrics: set on the step the run ends.
   std::optional<RunVerdict> verdict;

@@ -22,7 +22,8 @@ TEST(VelocityController, PiReachesTheSetpointWithoutSteadyError) {
   Axis yaw{9.0, 130.0, 180.0};
   const double dt = 0.001;
   for (int i = 0; i < 30000; ++i) {
-    const Wrench4 tau = c.Update(Vec4(0.3, 0, 0, 0.2), Vec4(surge.v, 0, 0, yaw.v), dt);
+    const Wrench4 tau =
+        c.Update(BodyVelocity(0.3, 0, 0, 0.2), BodyVelocity(surge.v, 0, 0, yaw.v), dt);
     surge.Step(tau[0], dt);
     yaw.Step(tau[3], dt);
   }
@@ -38,7 +39,8 @@ TEST(VelocityController, FeedforwardMakesTheSteadyIntegralVanish) {
   VelocityController c(p, vehicle);
   Axis surge{153.0, 0.0, 148.0};
   for (int i = 0; i < 30000; ++i)
-    surge.Step(c.Update(Vec4(0.3, 0, 0, 0), Vec4(surge.v, 0, 0, 0), 0.001)[0], 0.001);
+    surge.Step(c.Update(BodyVelocity(0.3, 0, 0, 0), BodyVelocity(surge.v, 0, 0, 0), 0.001)[0],
+               0.001);
   EXPECT_NEAR(surge.v, 0.3, 1e-4);
   EXPECT_NEAR(c.integral()[0], 0.0, 1e-3);
 }
@@ -50,14 +52,14 @@ TEST(VelocityController, OutputIsLimitedAndTheIntegralDoesNotWindUp) {
   VelocityController c(p, vehicle);
   // Hold the plant still for 20 s against a large setpoint: the output saturates.
   for (int i = 0; i < 20000; ++i) {
-    const Wrench4 tau = c.Update(Vec4(2.0, 0, 0, 0), Vec4::Zero(), 0.001);
+    const Wrench4 tau = c.Update(BodyVelocity(2.0, 0, 0, 0), BodyVelocity::Zero(), 0.001);
     EXPECT_LE(std::abs(tau[0]), p.max_wrench[0] + 1e-12);
   }
   // Conditional integration: the integral stayed where the output first saturated, far below
   // what 20 s of error would have accumulated (40 m).
   EXPECT_LT(std::abs(c.integral()[0]), 0.1);
   // Released at the setpoint, the output drops below the limit at once (no stored windup).
-  const Wrench4 tau = c.Update(Vec4(2.0, 0, 0, 0), Vec4(2.0, 0, 0, 0), 0.001);
+  const Wrench4 tau = c.Update(BodyVelocity(2.0, 0, 0, 0), BodyVelocity(2.0, 0, 0, 0), 0.001);
   EXPECT_LT(std::abs(tau[0]), 0.2 * p.max_wrench[0]);
 }
 

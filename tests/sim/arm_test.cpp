@@ -52,7 +52,7 @@ TEST(Arm, JointsTrackPositionTargetsWithinTheSpeedLimit) {
     w.Step();
     max_rate = std::max(max_rate, w.joint_rates().cwiseAbs().maxCoeff());
   }
-  const ArmJoints error = w.joint_angles() - target;
+  const ArmJoints error(w.joint_angles() - target);
   std::printf(
       "[ measured ] joint tracking error after 5 s: %.2e %.2e %.2e %.2e deg, max rate %.4f rad/s\n",
       RadToDeg(error[0]), RadToDeg(error[1]), RadToDeg(error[2]), RadToDeg(error[3]), max_rate);

@@ -65,7 +65,7 @@ Recording Record(const Scenario& s) {
   for (int i = 0; i < 6000; ++i) {
     if (i == 1) w.CloseGripper();
     if (i == 1200) w.SetThrusterCommands(u);
-    if (i == 1500) w.SetJointTargets(w.joint_angles() + ArmJoints(0, 0, 0, 1.0));
+    if (i == 1500) w.SetJointTargets(ArmJoints(w.joint_angles() + ArmJoints(0, 0, 0, 1.0)));
     if (i == 4000) w.OpenGripper();
     if (i == 4500) w.SetJointTargets(ArmJoints(0.3, 1.0, -0.6, 0.0));
     w.Step();

@@ -129,7 +129,7 @@ TEST(Grasp, HeldValveTurnsWithTheWristAndStaysWhenReleased) {
   const ArmJoints q0 = w.joint_angles();
   const double turn = kPi / 2;
   const double roll0 = RpyFromRotation(w.vehicle().X_WB.linear()).x();
-  w.SetJointTargets(q0 + ArmJoints(0, 0, 0, turn));
+  w.SetJointTargets(ArmJoints(q0 + ArmJoints(0, 0, 0, turn)));
   RunFor(&w, 1.5, s.sim.physics_dt_s);
   // Mid-turn, the valve's friction reacts through the arm: the free vehicle rolls the other
   // way (z_V = x_B here) until its restoring moment carries that torque.
@@ -166,7 +166,7 @@ TEST(Grasp, AWristWeakerThanTheBreakawayTorqueCannotTurnTheValve) {
   RunFor(&w, 1.0, s.sim.physics_dt_s);
   ASSERT_EQ(w.gripper().phase, GripperPhase::kGrasped);
   const double valve0 = w.valve_angle_rad(1);
-  w.SetJointTargets(w.joint_angles() + ArmJoints(0, 0, 0, kPi / 2));
+  w.SetJointTargets(ArmJoints(w.joint_angles() + ArmJoints(0, 0, 0, kPi / 2)));
   RunFor(&w, 3.0, s.sim.physics_dt_s);
   EXPECT_NEAR(w.valve_angle_rad(1), valve0, DegToRad(0.5));
 }

@@ -12,9 +12,9 @@
 namespace valvesim {
 namespace {
 
-Vec4 Measured(const VehicleState& v) {
+BodyVelocity Measured(const VehicleState& v) {
   const Vec3 vb = v.v_WB_B();
-  return Vec4(vb.x(), vb.y(), vb.z(), v.w_WB_B().z());
+  return BodyVelocity(vb.x(), vb.y(), vb.z(), v.w_WB_B().z());
 }
 
 // Steps the world, running the controllers every `period` steps (20 Hz at 1 ms).
@@ -36,9 +36,9 @@ TEST(VehicleControl, VelocityPidHoldsTheCommandedSurge) {
   const Scenario s = testing::OpenWaterScenario();
   World w(s);
   VelocityController vc(s.vehicle_control.velocity, s.vehicle);
-  const Vec4 cmd(0.3, 0.0, 0.0, 0.0);
+  const BodyVelocity cmd(0.3, 0.0, 0.0, 0.0);
   Loop(&w, &vc, 20.0, [&](const VehicleState&) { return cmd; });
-  const Vec4 nu = Measured(w.vehicle());
+  const BodyVelocity nu = Measured(w.vehicle());
   std::printf("[ measured ] velocity PID at 20 s: u %.4f v %.4f w %.4f r %.4f\n", nu[0], nu[1],
               nu[2], nu[3]);
   EXPECT_NEAR(nu[0], 0.3, 0.005);
