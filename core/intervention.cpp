@@ -103,7 +103,7 @@ void Intervention::Enter(TaskPhase phase, double t_s) {
   cmd_.phase = phase;
   cmd_.phase_changed = true;
   phase_start_s_ = t_s;
-  settled_since_s_ = -1.0;
+  settled_since_s_.reset();
 }
 
 void Intervention::Fail(std::string outcome, std::string reason, double t_s) {
@@ -240,17 +240,17 @@ void Intervention::ReachByDmp(const InterventionInputs& in, const Pose3& X_WV, d
   StepController(in,
                  {.X_BE = in.X_WB.inverse() * X_WV * cmd_.X_VE_desired, .align_approach = true});
   if (!step.finished) return;
-  if (played_out_s_ < 0.0) played_out_s_ = in.t_s;
+  if (!played_out_s_) played_out_s_ = in.t_s;
   // Close once E has stayed within the trigger distance of the grasp point for grasp_settle_s;
   // after reach_timeout_s, close anyway and let the gripper's grasp test decide.
   if (cmd_.X_VE.translation().norm() < task_.grasp_trigger_distance_m &&
       GraspAngleError(cmd_.X_VE.linear()) < DegToRad(task_.grasp_trigger_angle_deg)) {
-    if (settled_since_s_ < 0.0) settled_since_s_ = in.t_s;
+    if (!settled_since_s_) settled_since_s_ = in.t_s;
   } else {
-    settled_since_s_ = -1.0;
+    settled_since_s_.reset();
   }
-  const bool settled = settled_since_s_ >= 0.0 && in.t_s - settled_since_s_ >= task_.grasp_settle_s;
-  if (settled || in.t_s - played_out_s_ > task_.reach_timeout_s) StartGrasp(in);
+  const bool settled = settled_since_s_ && in.t_s - *settled_since_s_ >= task_.grasp_settle_s;
+  if (settled || in.t_s - *played_out_s_ > task_.reach_timeout_s) StartGrasp(in);
 }
 
 void Intervention::ReachByPilot(const InterventionInputs& in, const Pose3& X_WV) {
@@ -365,7 +365,7 @@ void Intervention::Retreat(const InterventionInputs& in) {
   if (!open || !(away || in.t_s - phase_start_s_ > kRetreatTimeout_s)) return;
   ee_controller_->Reset(in.X_WB);
   dmp_->Reset(Vec6FromPose(cmd_.X_VE, dmp_->model().start.tail<3>()));
-  played_out_s_ = -1.0;
+  played_out_s_.reset();
   Enter(TaskPhase::kReach, in.t_s);
 }
 
@@ -376,7 +376,7 @@ void Intervention::StartTurn(const InterventionInputs& in) {
   R_WV_turn_ = X_WV_last_ ? Mat3(X_WV_last_->linear()) : Mat3(in.X_WB.linear());
   jaw_angle_rad_ = JawAngleAbout(R_WV_turn_, in.X_WB.linear() * X_BE(arm_, in.q).linear());
   turned_rad_ = 0.0;
-  turn_settled_since_s_ = -1.0;
+  turn_settled_since_s_.reset();
 }
 
 void Intervention::Turn(const InterventionInputs& in, double dt_s) {
@@ -398,14 +398,14 @@ void Intervention::Turn(const InterventionInputs& in, double dt_s) {
   cmd_.q_target = q_hold_;
   cmd_.q_target[3] = roll_command_rad_;
   if (std::abs(remaining) <= kTurnSettleFraction * DegToRad(task_.turn_tolerance_deg)) {
-    if (turn_settled_since_s_ < 0.0) turn_settled_since_s_ = in.t_s;
-    if (in.t_s - turn_settled_since_s_ >= kTurnSettle_s) {
+    if (!turn_settled_since_s_) turn_settled_since_s_ = in.t_s;
+    if (in.t_s - *turn_settled_since_s_ >= kTurnSettle_s) {
       cmd_.gripper = GripperCommand::kOpen;
       Enter(TaskPhase::kRelease, in.t_s);
       return;
     }
   } else {
-    turn_settled_since_s_ = -1.0;
+    turn_settled_since_s_.reset();
   }
   const double expected_s = std::abs(DegToRad(task_.turn_deg)) / task_.turn_rate_rad_s;
   if (in.t_s - phase_start_s_ > expected_s + 15.0) {

@@ -178,17 +178,17 @@ class Intervention {
   Mat3 R_WV_turn_ = Mat3::Identity();  // turn: the valve frame estimate latched at the grasp
   double jaw_angle_rad_ = 0.0;         // turn: the jaws' last angle about z of R_WV_turn_
   double turned_rad_ = 0.0;            // turn: the valve's turn so far, measured through the grasp
-  double turn_settled_since_s_ = -1.0;
-  std::optional<Pose3> X_WV_last_;  // the latest valve estimate seen
+  std::optional<double> turn_settled_since_s_;  // turn: since when the valve is within
+  std::optional<Pose3> X_WV_last_;              // the latest valve estimate seen
   int retries_left_ = 0;
   Vec3 grasp_offset_sum_m_ = Vec3::Zero();  // grasp: estimated p_VE summed over the closing
   double grasp_angle_sum_rad_ = 0.0;        // ... and the jaws' angle error
   int grasp_samples_ = 0;
-  double settled_since_s_ = -1.0;  // reach: since when E has been within the trigger
-  double played_out_s_ = -1.0;     // reach: when the DMP finished playing out
-  bool reach_paused_ = false;      // reach: paused on an uncertain valve estimate ...
-  double paused_since_s_ = 0.0;    // ... since then
-  bool hold_latched_ = false;      // X_WB_hold_ holds a real pose
+  std::optional<double> settled_since_s_;  // reach: since when E has been within the trigger
+  std::optional<double> played_out_s_;     // reach: when the DMP finished playing out
+  bool reach_paused_ = false;              // reach: paused on an uncertain valve estimate ...
+  double paused_since_s_ = 0.0;            // ... since then
+  bool hold_latched_ = false;              // X_WB_hold_ holds a real pose
   std::optional<double> grasp_time_s_;
   std::string failure_outcome_;
   std::string failure_reason_;

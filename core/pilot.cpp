@@ -144,7 +144,7 @@ bool Pilot::Settled(double t_s) const {
 }
 
 bool Pilot::Hesitating(double t_s, double dt_s) {
-  if (t_s < pause_until_s_) return true;
+  if (pause_until_s_ && t_s < *pause_until_s_) return true;
   if (rng_.Uniform() < params_.hesitation_rate_hz * dt_s) {
     pause_until_s_ = t_s + rng_.Uniform(params_.hesitation_min_s, params_.hesitation_max_s);
     return true;
@@ -234,18 +234,18 @@ void Pilot::Insert(double t_s, double dt_s) {
 
 void Pilot::Settle(double t_s, const Seen& seen) {
   if (!Settled(t_s)) {
-    if (!HandIdle()) t_within_s_ = -1.0;
+    if (!HandIdle()) t_within_s_.reset();
     return;
   }
   const Vec3 turn = GraspRotationError_V(seen.q_VE.toRotationMatrix());
   const bool within = seen.p_VE_V.norm() <= params_.position_tolerance_m &&
                       turn.norm() <= DegToRad(params_.align_tolerance_deg);
   if (within) {
-    if (t_within_s_ < 0.0) t_within_s_ = t_s;
-    if (t_s - t_within_s_ >= params_.dwell_s) phase_ = PilotPhase::kDone;
+    if (!t_within_s_) t_within_s_ = t_s;
+    if (t_s - *t_within_s_ >= params_.dwell_s) phase_ = PilotPhase::kDone;
     return;
   }
-  t_within_s_ = -1.0;
+  t_within_s_.reset();
   CorrectPosition(Vec3::Zero(), seen);
   roll_only_ = false;
   turn_left_V_ = plan_.correction_gain * turn;

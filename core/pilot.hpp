@@ -26,6 +26,7 @@
 // 1 s look-back no longer fit and it uses the oldest it has.
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include "core/controller_model.hpp"
 #include "core/frames.hpp"
@@ -101,9 +102,9 @@ class Pilot {
   bool started_ = false;
   double t_start_s_ = 0.0;
   double t_prev_s_ = 0.0;
-  double t_active_s_ = 0.0;   // last time the hand or a turn was moving
-  double t_within_s_ = -1.0;  // since when the grasp has been within tolerance (-1: not)
-  double pause_until_s_ = -1.0;
+  double t_active_s_ = 0.0;              // last time the hand or a turn was moving
+  std::optional<double> t_within_s_;     // since when the grasp has been within tolerance
+  std::optional<double> pause_until_s_;  // a hesitation's end
   std::array<Seen, kHistory> seen_{};
   int seen_head_ = 0;
   int seen_count_ = 0;
