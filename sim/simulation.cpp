@@ -1,8 +1,6 @@
 #include "sim/simulation.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include "sim/trajectory_columns.hpp"
@@ -139,8 +137,19 @@ void Simulation::RunStage(Stage stage) {
   }
 }
 
-// 1. sensors: the IMU, DVL and depth samples due at t_n, of the true state.
-void Simulation::SensorStage() { sensors_.Sample(step_, world_.vehicle(), &record_.readings); }
+// 1. sensors: the IMU, DVL and depth samples due at t_n, of the true state; the encoders and
+// the gripper.
+void Simulation::SensorStage() {
+  sensors_.Sample(step_, world_.vehicle(), &record_.readings);
+  record_.q_encoders = world_.joint_angles();
+  const GripperStatus& gripper = world_.gripper();
+  record_.gripper = ToGripperState(gripper.phase);
+  if (gripper.has_check && !gripper.last_check.ok) {
+    record_.grasp_failure = gripper.last_check.message;  // reuses its capacity once grown
+  } else {
+    record_.grasp_failure.clear();
+  }
+}
 
 // 2. camera: a frame of the scene, with navigation's latest prediction of the panel as the
 // tracking prior.
@@ -219,10 +228,9 @@ void Simulation::TaskStage() {
     in.X_WV = record_.valve->X_WV;
     in.valve_relative_std_m = record_.valve->relative_position_std_m;
   }
-  in.q = world_.joint_angles();  // the encoders
-  const GripperStatus& gripper = world_.gripper();
-  in.gripper = ToGripperState(gripper.phase);
-  if (gripper.has_check && !gripper.last_check.ok) in.grasp_failure = gripper.last_check.message;
+  in.q = record_.q_encoders;
+  in.gripper = record_.gripper;
+  in.grasp_failure = record_.grasp_failure;
   PilotView pilot_view;  // a demonstration's pilot sees the panel on the video when it is seen
   if (episode_.mode == EpisodeSpec::Mode::kDemonstrate && record_.detected) {
     pilot_view.X_VE_seen = world_.X_WV(scenario_.task.valve_index).inverse() * world_.X_WE();

@@ -28,9 +28,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/dmp.hpp"
 #include "core/intervention.hpp"
-#include "core/keep_out.hpp"
 #include "core/navigator.hpp"
 #include "core/scenario.hpp"
 #include "core/scene.hpp"

@@ -33,8 +33,12 @@ struct StepRecord {
   std::int64_t step = 0;  // n
   double t_s = 0.0;       // t_n = n * physics_dt_s, the time of the state every field is of
 
-  // kSensors: the samples due on this step.
+  // kSensors: the samples due on this step, and the arm's own sensors, read every step: the
+  // joint encoders and the gripper's state (with why its last close did not hold, if it did not).
   SensorReadings readings;
+  ArmJoints q_encoders;
+  GripperState gripper = GripperState::kOpen;
+  std::string grasp_failure;
   // kCamera: the frame taken on this step, if one was due (and the episode has a camera).
   std::optional<CameraFrame> camera;
 
