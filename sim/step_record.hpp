@@ -36,7 +36,7 @@ struct StepRecord {
   // kSensors: the samples due on this step, and the arm's own sensors, read every step: the
   // joint encoders and the gripper's state (with why its last close did not hold, if it did not).
   SensorReadings readings;
-  ArmJoints q_encoders;
+  ArmJoints q_encoders = ArmJoints::Zero();
   GripperState gripper = GripperState::kOpen;
   std::string grasp_failure;
   // kCamera: the frame taken on this step, if one was due (and the episode has a camera).
