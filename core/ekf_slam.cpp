@@ -92,7 +92,7 @@ void EkfSlam::Predict(double t_s, const Vec3& a_WB_W) {
   // rows (F P), then the columns ((F P) F^T). Disjoint blocks: no aliasing, no temporaries.
   P_.topRows<3>() += dt * P_.middleRows<3>(3);
   P_.leftCols<3>() += dt * P_.middleCols<3>(3);
-  const double q = nav_.accel_psd_m2_s3;
+  const double q = nav_.process_accel_psd_m2_s3();
   const Mat3 I = Mat3::Identity();
   P_.block<3, 3>(0, 0) += (q * dt * dt * dt / 3.0) * I;
   P_.block<3, 3>(0, 3) += (q * dt * dt / 2.0) * I;

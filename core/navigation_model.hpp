@@ -8,8 +8,15 @@ namespace valvesim {
 
 struct NavigationParams {
   // Constant-velocity model driven by white acceleration noise of this power spectral density
-  // per W axis: over dt, Q = psd * [dt^3/3, dt^2/2; dt^2/2, dt].
+  // per W axis: over dt, Q = psd * [dt^3/3, dt^2/2; dt^2/2, dt]. Without model aiding only.
   double accel_psd_m2_s3 = 0.01;
+  // Model-aided prediction (core/commanded_acceleration.hpp): the filter predicts with the
+  // acceleration the commanded thrust and the damping give the vehicle, less their slow part
+  // (model_aided_highpass_s: a force held that long balances a load the model does not know, a
+  // current or a trim), so only what the model misses is process noise, of this smaller PSD.
+  bool model_aided = false;
+  double model_aided_accel_psd_m2_s3 = 1e-5;
+  double model_aided_highpass_s = 5.0;
   // The initial fix (Sensors::InitialFix): position and velocity std per axis.
   double initial_position_std_m = 0.01;
   double initial_velocity_std_m_s = 0.02;
@@ -44,10 +51,29 @@ struct NavigationParams {
   // Camera ticks without an accepted detection before the panel counts as lost.
   int lost_after_missed_ticks = 5;
 
+  /// The white-acceleration PSD the filter's prediction uses.
+  double process_accel_psd_m2_s3() const {
+    return model_aided ? model_aided_accel_psd_m2_s3 : accel_psd_m2_s3;
+  }
+
   template <class A>
   void Serialize(A* a) {
     a->Visit("accel_psd_m2_s3", &accel_psd_m2_s3,
-             {.doc = "white-acceleration PSD of the constant-velocity model per axis, m^2/s^3",
+             {.doc = "white-acceleration PSD of the constant-velocity model per axis (without "
+                     "model_aided), m^2/s^3",
+              .min = 0.0,
+              .exclusive_min = true});
+    a->Visit("model_aided", &model_aided,
+             {.doc = "predict with the acceleration of the commanded thrust and the damping "
+                     "(its slow part taken out) instead of a constant velocity"});
+    a->Visit("model_aided_accel_psd_m2_s3", &model_aided_accel_psd_m2_s3,
+             {.doc = "model-aided: white-acceleration PSD of what the model misses, per axis, "
+                     "m^2/s^3",
+              .min = 0.0,
+              .exclusive_min = true});
+    a->Visit("model_aided_highpass_s", &model_aided_highpass_s,
+             {.doc = "model-aided: time constant of the slow part of the modelled force taken "
+                     "out (held forces balance unknown loads), s",
               .min = 0.0,
               .exclusive_min = true});
     a->Visit("initial_position_std_m", &initial_position_std_m,

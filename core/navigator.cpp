@@ -148,7 +148,14 @@ Navigator::Navigator(const Scenario& s)
       first_sightings_(s.navigation.landmark_init_detections, ekf_.detection_gate()),
       rejected_sightings_(std::max(1, s.navigation.landmark_reinit_after_rejections),
                           ekf_.detection_gate()),
-      reinitialize_(s.navigation.landmark_reinit_after_rejections > 0) {}
+      reinitialize_(s.navigation.landmark_reinit_after_rejections > 0),
+      model_aided_(s.navigation.model_aided),
+      commanded_(s.vehicle, s.arm, s.navigation) {}
+
+void Navigator::OnCommand(double dt_s, const Vec3& f_cmd_B_N) {
+  if (!model_aided_ || !imu_ || !ekf_.initialized()) return;
+  a_WB_W_ = commanded_.Step(dt_s, f_cmd_B_N, imu_->R_WB, ekf_.v_WB_W());
+}
 
 void Navigator::Start(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W) {
   ekf_.Initialize(t_s, p_WB_W, v_WB_W);

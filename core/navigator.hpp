@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/commanded_acceleration.hpp"
 #include "core/ekf_slam.hpp"
 
 namespace valvesim {
@@ -136,6 +137,11 @@ class Navigator {
   void Start(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W);
   /// Known acceleration used by later predictions (zero-order hold); default zero.
   void SetAccelerationInput(const Vec3& a_WB_W) { a_WB_W_ = a_WB_W; }
+  /// Model-aided navigation (navigation.model_aided; core/commanded_acceleration.hpp): the
+  /// commanded body force f_cmd_B_N, held over the dt_s the next predictions cover, sets their
+  /// known acceleration until the next call. Call it every physics step, before OnSensors; without
+  /// model aiding, or before Start and the first IMU sample, it does nothing.
+  void OnCommand(double dt_s, const Vec3& f_cmd_B_N);
   /// Fresh samples of one step: keeps the IMU sample, predicts to each sample's time stamp and
   /// updates from depth and DVL (the DVL needs an IMU orientation first). Aborts before Start.
   SensorUpdateResult OnSensors(const SensorReadings& readings);
@@ -170,6 +176,8 @@ class Navigator {
   bool reinitialize_ = true;
   std::optional<ImuSample> imu_;
   Vec3 a_WB_W_ = Vec3::Zero();
+  bool model_aided_ = false;
+  CommandedAcceleration commanded_;
 };
 
 }  // namespace valvesim

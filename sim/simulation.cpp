@@ -175,6 +175,9 @@ void Simulation::CameraStage() {
 
 // 3. navigation: the EKF's updates on the samples and the frame -> the estimate.
 void Simulation::NavigationStage() {
+  // Model-aided prediction: the force commanded at the last control tick acted over the step
+  // just simulated, [t_n-1, t_n], which the predictions to t_n cover.
+  navigator_.OnCommand(scenario_.sim.physics_dt_s, record_.wrench_B.head<3>());
   navigator_.OnSensors(record_.readings);
   const bool sampled =
       record_.readings.imu || record_.readings.dvl || record_.readings.depth || record_.camera;

@@ -80,7 +80,7 @@ TEST(EkfSlam, PredictMatchesTheConstantVelocityModel) {
   MatX F = MatX::Identity(n, n);
   F.block<3, 3>(0, 3) = dt * Mat3::Identity();
   MatX Q = MatX::Zero(n, n);
-  const double q = f.nav.accel_psd_m2_s3;
+  const double q = f.nav.process_accel_psd_m2_s3();
   Q.block<3, 3>(0, 0) = q * dt * dt * dt / 3.0 * Mat3::Identity();
   Q.block<3, 3>(0, 3) = Q.block<3, 3>(3, 0) = q * dt * dt / 2.0 * Mat3::Identity();
   Q.block<3, 3>(3, 3) = q * dt * Mat3::Identity();
@@ -284,6 +284,7 @@ TEST(EkfSlam, CovarianceStaysSymmetricPositiveDefiniteUnderHarshUpdates) {
   // definiteness.
   f.sensors.dvl.velocity_noise_m_s = 1e-5;
   f.sensors.depth.noise_m = 1e-5;
+  f.nav.model_aided = false;
   f.nav.accel_psd_m2_s3 = 1e-9;
   EkfSlam ekf(f.nav, f.sensors, f.X_BC);
   const Mat6 P0 = Mat6::Identity() * 1e2;

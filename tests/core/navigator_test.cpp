@@ -176,5 +176,39 @@ TEST(Navigator, ValveEstimateExistsOnlyAfterTheFirstDetectionAndSurvivesOcclusio
   EXPECT_LE((later->X_WV.translation() - v->X_WV.translation()).norm(), 1e-12);
 }
 
+// Model-aided prediction: the commanded force moves the predicted velocity by the vehicle
+// model's acceleration; without model aiding (the default) the prediction keeps a constant
+// velocity whatever is commanded.
+TEST(Navigator, ModelAidedPredictionFollowsTheCommandedForce) {
+  for (const bool aided : {false, true}) {
+    Scenario s;
+    s.navigation.model_aided = aided;
+    Navigator nav(s);
+    nav.OnCommand(0.001, Vec3(30.0, 0.0, 0.0));  // before Start: ignored
+    nav.Start(0.0, Vec3(0.0, 0.0, 5.0), Vec3::Zero());
+    SensorReadings r;
+    r.imu = ImuSample{};  // level, facing north
+    nav.OnSensors(r);
+    CommandedAcceleration model(s.vehicle, s.arm, s.navigation);
+    double v_expected = 0.0;
+    const double dt = 0.001;
+    for (int i = 1; i <= 500; ++i) {
+      nav.OnCommand(dt, Vec3(30.0, 0.0, 0.0));
+      v_expected +=
+          dt *
+          model.Step(dt, Vec3(30.0, 0.0, 0.0), Mat3::Identity(), Vec3(v_expected, 0.0, 0.0)).x();
+      nav.OnCamera(i * dt, nullptr);  // predicts to t
+    }
+    const double v = nav.ekf().v_WB_W().x();
+    if (aided) {
+      // 0.5 s of 30 N through the thrusters' lag on ~154 kg: about 7 cm/s.
+      EXPECT_NEAR(v, v_expected, 1e-3 * v_expected) << "aided";
+      EXPECT_GT(v, 0.05);
+    } else {
+      EXPECT_EQ(v, 0.0) << "constant velocity";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace valvesim

@@ -65,6 +65,20 @@ TEST_F(InterventionTest, NominalWithTheDetectionModelTurnsTheValve) {
   EXPECT_GT(m["detection_rate"].get<double>(), 0.9);
 }
 
+// Model-aided navigation (navigation.model_aided, off by default): the filter predicts with the
+// commanded force, so the vehicle keeps station on a smoother velocity and the approach axis,
+// which the 4-DoF arm takes from where the vehicle is, wanders less while the jaws close.
+TEST_F(InterventionTest, ModelAidedNavigationTurnsTheValve) {
+  const Json m = RunWithDemos(
+      R"({"camera": {"mode": "model"}, "sim": {"duration_s": 60},
+          "navigation": {"model_aided": true}})",
+      "model_aided");
+  EXPECT_EQ(exit_code_, 0);
+  ExpectTurned(m, Scenario{});
+  EXPECT_LT(m["nav_position_rms_m"].get<double>(), 0.05);
+  EXPECT_GT(m["detection_rate"].get<double>(), 0.8);
+}
+
 TEST_F(InterventionTest, ThePapersTwoPushesAreOvercome) {
   const Json m = RunWithDemos(R"({"camera": {"mode": "model"}, "sim": {"duration_s": 60},
     "perturbations": [

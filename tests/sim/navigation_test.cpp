@@ -36,6 +36,9 @@ Scenario NavScenario(std::uint64_t seed) {
   s.camera.tilt_down_deg = 15.0;
   s.vehicle.initial_position_W_m = Vec3(0.0, 0.0, 5.0);
   s.vehicle.initial_rpy_deg = Vec3::Zero();
+  // The constant-velocity filter: these loops give it their known acceleration themselves
+  // (RunOptions::known_acceleration), not the vehicle model's.
+  s.navigation.model_aided = false;
   return s;
 }
 
