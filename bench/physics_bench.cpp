@@ -1,7 +1,10 @@
 // Cost of one physics step (perturbations + hydrodynamics + Bullet step with the vehicle, the
 // 4-link arm, the panel and its 4 valves, contacts bookkeeping), in several situations.
-// Prints the time per step; the solver-iteration variants show what sim.solver_iterations buys.
+// Prints the time per step at sim.solver_iterations 30 (the default) and 10, with the iterations
+// the warm-started solver ran on average.
 #include <benchmark/benchmark.h>
+
+#include <cstdint>
 
 #include "core/arm_ik.hpp"
 #include "sim/world.hpp"
@@ -10,18 +13,33 @@
 namespace valvesim {
 namespace {
 
-Scenario OpenWater(int iterations) {
+void SetSolver(Scenario* s, std::int64_t iterations) {
+  s->sim.solver_iterations = static_cast<int>(iterations);
+}
+
+Scenario OpenWater(std::int64_t iterations) {
   Scenario s;
   s.panel.position_W_m = Vec3(50.0, 0.0, 5.0);
-  s.sim.solver_iterations = iterations;
+  SetSolver(&s, iterations);
   return s;
 }
 
-Scenario AtValve(int iterations) {
+Scenario AtValve(std::int64_t iterations) {
   Scenario s;
-  s.sim.solver_iterations = iterations;
+  SetSolver(&s, iterations);
   StartAtNominalGrasp(&s, 1);
   return s;
+}
+
+// Steps the world for the benchmark, counting the Gauss-Seidel iterations it ran.
+void StepAndCount(benchmark::State& state, World* w) {
+  long iterations = 0;
+  for (auto _ : state) {
+    w->Step();
+    iterations += w->solver_iterations_last_step();
+  }
+  state.counters["iterations"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
 
 void Warm(World* w, int steps) {
@@ -29,18 +47,15 @@ void Warm(World* w, int steps) {
 }
 
 // Vehicle hovering, arm holding its pose, nothing touching.
-void BM_StepHovering(benchmark::State& state) {
-  const Scenario s = OpenWater(static_cast<int>(state.range(0)));
-  World w(s);
+void BM_StepHovering(benchmark::State& state, std::int64_t iterations) {
+  World w(OpenWater(iterations));
   Warm(&w, 100);
-  for (auto _ : state) w.Step();
+  StepAndCount(state, &w);
 }
-BENCHMARK(BM_StepHovering)->Arg(10)->Arg(30)->Unit(benchmark::kMicrosecond);
 
 // Arm moving between two poses at the speed limit, thrusters on.
-void BM_StepArmMoving(benchmark::State& state) {
-  const Scenario s = OpenWater(static_cast<int>(state.range(0)));
-  World w(s);
+void BM_StepArmMoving(benchmark::State& state, std::int64_t iterations) {
+  World w(OpenWater(iterations));
   const std::array<double, 5> u = {0.3, 0.3, 0.2, 0.2, 0.1};
   w.SetThrusterCommands(u);
   const ArmJoints a(0.2, 0.9, -0.5, 1.0), b(0.6, 1.3, -0.1, -1.0);
@@ -51,24 +66,21 @@ void BM_StepArmMoving(benchmark::State& state) {
     ++i;
   }
 }
-BENCHMARK(BM_StepArmMoving)->Arg(10)->Arg(30)->Unit(benchmark::kMicrosecond);
 
 // Valve grasped and turning with the wrist: the closed chain vehicle-arm-valve-panel.
-void BM_StepGraspedTurning(benchmark::State& state) {
-  const Scenario s = AtValve(static_cast<int>(state.range(0)));
-  World w(s);
+void BM_StepGraspedTurning(benchmark::State& state, std::int64_t iterations) {
+  World w(AtValve(iterations));
   w.CloseGripper();
   Warm(&w, 1000);
   if (w.gripper().phase != GripperPhase::kGrasped) state.SkipWithError("no grasp");
   w.SetJointVelocityTargets(ArmJoints(0, 0, 0, 0.5));
-  for (auto _ : state) w.Step();
+  StepAndCount(state, &w);
 }
-BENCHMARK(BM_StepGraspedTurning)->Arg(10)->Arg(30)->Unit(benchmark::kMicrosecond);
 
 // Vehicle pushed against a wall-sized panel: hull and arm in contact every step.
-void BM_StepInContact(benchmark::State& state) {
+void BM_StepInContact(benchmark::State& state, std::int64_t iterations) {
   Scenario s;
-  s.sim.solver_iterations = static_cast<int>(state.range(0));
+  SetSolver(&s, iterations);
   s.panel.width_m = 3.0;
   s.panel.height_m = 3.0;
   PushParams push;
@@ -80,10 +92,18 @@ void BM_StepInContact(benchmark::State& state) {
   World w(s);
   Warm(&w, 8000);
   if (w.contact_stats().pairs_in_contact == 0) state.SkipWithError("not in contact");
-  for (auto _ : state) w.Step();
+  StepAndCount(state, &w);
   state.counters["pairs_in_contact"] = w.contact_stats().pairs_in_contact;
 }
-BENCHMARK(BM_StepInContact)->Arg(10)->Arg(30)->Unit(benchmark::kMicrosecond);
+
+#define VALVESIM_SOLVER_CASES(bm)                               \
+  BENCHMARK_CAPTURE(bm, 30, 30)->Unit(benchmark::kMicrosecond); \
+  BENCHMARK_CAPTURE(bm, 10, 10)->Unit(benchmark::kMicrosecond)
+
+VALVESIM_SOLVER_CASES(BM_StepHovering);
+VALVESIM_SOLVER_CASES(BM_StepArmMoving);
+VALVESIM_SOLVER_CASES(BM_StepGraspedTurning);
+VALVESIM_SOLVER_CASES(BM_StepInContact);
 
 }  // namespace
 }  // namespace valvesim

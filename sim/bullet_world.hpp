@@ -10,6 +10,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include "sim/constraint_solvers.hpp"
+
 namespace valvesim {
 
 /// Which physical part a collider is (btCollisionObject::getUserIndex()). Moving parts
@@ -45,8 +47,8 @@ class PartCollider final : public btMultiBodyLinkCollider {
   }
 };
 
-/// The constraint solver stops iterating early once the sum of squared velocity corrections of
-/// an iteration falls below this ((m/s)^2 and (rad/s)^2: about 1e-6 m/s per row). Deterministic.
+/// The constraint solver stops iterating early once the largest squared velocity correction of
+/// an iteration falls below this ((m/s)^2 and (rad/s)^2: about 1e-6 m/s). Deterministic.
 inline constexpr double kSolverResidualThreshold = 1e-12;
 
 /// The dynamics world and its collaborators, in construction order.
@@ -54,7 +56,7 @@ struct BulletWorld {
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
+  WarmStartedSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
 
   BulletWorld(int solver_iterations, double residual_threshold) {

@@ -153,6 +153,10 @@ Vec3 World::current_W() const { return impl_->perturbations.current_W(); }
 bool World::camera_occluded() const { return impl_->perturbations.CameraOccludedAt(impl_->step); }
 const ContactStats& World::contact_stats() const { return impl_->contacts.stats(); }
 
+int World::solver_iterations_last_step() const {
+  return impl_->bullet.solver.iterations_last_step();
+}
+
 SceneState World::scene_state() const {
   SceneState scene;
   scene.X_WB = impl_->vehicle.X_WB();

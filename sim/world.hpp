@@ -138,6 +138,9 @@ class World {
   /// Whether the camera sees nothing in this step (scenario.camera_occlusions).
   bool camera_occluded() const;
   const ContactStats& contact_stats() const;
+  /// Constraint-solver iterations the last step ran: <= sim.solver_iterations, fewer once the
+  /// warm-started rows meet the residual threshold (sim/constraint_solvers.hpp).
+  int solver_iterations_last_step() const;
   /// What the camera sees now (true state), for the renderer.
   SceneState scene_state() const;
   /// The robot parts that touch the panel or a valve now: runs the collision detection on the
