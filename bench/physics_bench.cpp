@@ -13,8 +13,10 @@
 namespace valvesim {
 namespace {
 
+// iterations 0: the direct solver; otherwise Gauss-Seidel with that many iterations at most.
 void SetSolver(Scenario* s, std::int64_t iterations) {
-  s->sim.solver_iterations = static_cast<int>(iterations);
+  s->sim.solver = iterations == 0 ? "direct" : "gauss_seidel";
+  if (iterations > 0) s->sim.solver_iterations = static_cast<int>(iterations);
 }
 
 Scenario OpenWater(std::int64_t iterations) {
@@ -40,6 +42,7 @@ void StepAndCount(benchmark::State& state, World* w) {
   }
   state.counters["iterations"] =
       benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+  state.counters["fallbacks"] = w->solver_fallbacks();
 }
 
 void Warm(World* w, int steps) {
@@ -98,7 +101,8 @@ void BM_StepInContact(benchmark::State& state, std::int64_t iterations) {
 
 #define VALVESIM_SOLVER_CASES(bm)                               \
   BENCHMARK_CAPTURE(bm, 30, 30)->Unit(benchmark::kMicrosecond); \
-  BENCHMARK_CAPTURE(bm, 10, 10)->Unit(benchmark::kMicrosecond)
+  BENCHMARK_CAPTURE(bm, 10, 10)->Unit(benchmark::kMicrosecond); \
+  BENCHMARK_CAPTURE(bm, direct, 0)->Unit(benchmark::kMicrosecond)
 
 VALVESIM_SOLVER_CASES(BM_StepHovering);
 VALVESIM_SOLVER_CASES(BM_StepArmMoving);

@@ -36,8 +36,13 @@ struct SimParams {
   double physics_dt_s = 0.001;  // the one fixed step; every rate divides 1 / physics_dt_s
   double duration_s = 60.0;     // end of the run (the task's timeout)
   double control_rate_hz = 20.0;
-  double log_rate_hz = 10.0;   // rows of trajectory.csv
-  int solver_iterations = 30;  // Bullet constraint solver (PGS) iterations per step
+  double log_rate_hz = 10.0;  // rows of trajectory.csv
+  // Bullet's constraint solver (joint servos, valve friction and end stops, the grasp, contacts):
+  // "gauss_seidel" iterates, each joint row starting from its impulse of the step before,
+  // solver_iterations times at most; "direct" solves each step's rows exactly (Dantzig's pivoting
+  // on the boxed LCP; Gauss-Seidel if that fails): 1.5x faster grasped, 1.3x in contact.
+  std::string solver = "gauss_seidel";
+  int solver_iterations = 30;
 
   template <class A>
   void Serialize(A* a) {
@@ -50,9 +55,13 @@ struct SimParams {
     a->Visit(
         "log_rate_hz", &log_rate_hz,
         {.doc = "trajectory.csv row rate, Hz", .min = 0.0, .max = 1000.0, .exclusive_min = true});
+    a->Visit("solver", &solver,
+             {.doc = "constraint solver: gauss_seidel (iterative, warm-started) or direct "
+                     "(exact per step)",
+              .one_of = {"gauss_seidel", "direct"}});
     a->Visit("solver_iterations", &solver_iterations,
-             {.doc = "constraint solver iterations per physics step (joint servos, grasp, "
-                     "contacts)",
+             {.doc = "gauss_seidel iterations per physics step at most (joint servos, grasp, "
+                     "contacts), and the direct solver's when its pivoting fails",
               .min = 1,
               .max = 1000});
     a->Check(DividesPhysicsRate(physics_dt_s, control_rate_hz), "control_rate_hz", kRateRule,

@@ -72,6 +72,8 @@ def round_figures(build, out):
     for case in CONTACT_CASES:
         f[f"{case}_step_s"] = floor(build, "physics_bench", f"BM_Step{case}/30$")
         f[f"{case}_ratio"] = f[f"{case}_step_s"] / f["bullet_step_s"]
+        f[f"{case}_direct_step_s"] = floor(build, "physics_bench", f"BM_Step{case}/direct$")
+        f[f"{case}_direct_ratio"] = f[f"{case}_direct_step_s"] / f["bullet_step_s"]
     for scenario in SCENARIOS:
         for perception, args in PERCEPTIONS:
             key = f"{scenario}/{perception}"
@@ -134,9 +136,11 @@ def report(rounds, sweeps):
                   f"| {med(rounds, k + '/ratio_physics'):.2f} | {loop} | {render} "
                   f"| {rounds[0][k + '/outcome']} |")
     for case in CONTACT_CASES:
-        print(f"\nphysics_bench {case} (30 iterations): "
+        print(f"\nphysics_bench {case} (gauss_seidel, 30 iterations): "
               f"{1e6 * med(rounds, case + '_step_s'):.1f} us per step, "
-              f"{med(rounds, case + '_ratio'):.2f} x Bullet floor", end="")
+              f"{med(rounds, case + '_ratio'):.2f} x Bullet floor; sim.solver direct: "
+              f"{1e6 * med(rounds, case + '_direct_step_s'):.1f} us, "
+              f"{med(rounds, case + '_direct_ratio'):.2f} x", end="")
     print()
     for perception in ("model", "rendered"):
         k = f"nominal/{perception}"

@@ -10,6 +10,10 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <memory>
+#include <string>
+
+#include "core/scenario.hpp"
 #include "sim/constraint_solvers.hpp"
 
 namespace valvesim {
@@ -51,18 +55,36 @@ class PartCollider final : public btMultiBodyLinkCollider {
 /// an iteration falls below this ((m/s)^2 and (rad/s)^2: about 1e-6 m/s). Deterministic.
 inline constexpr double kSolverResidualThreshold = 1e-12;
 
-/// The dynamics world and its collaborators, in construction order.
+/// The dynamics world and its collaborators, in construction order. The solver is the one
+/// sim.solver names (sim/constraint_solvers.hpp); exactly one of `direct` and `gauss_seidel` is
+/// set, and points at it.
 struct BulletWorld {
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
-  WarmStartedSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  DirectSolver* direct = nullptr;
+  WarmStartedSolver* gauss_seidel = nullptr;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  btMultiBodyDynamicsWorld world;
 
-  BulletWorld(int solver_iterations, double residual_threshold) {
+  explicit BulletWorld(const SimParams& sim)
+      : solver(MakeSolver(sim.solver)),
+        world(&dispatcher, &broadphase, solver.get(), &collision_config) {
     world.setGravity(btVector3(0, 0, 0));
-    world.getSolverInfo().m_numIterations = solver_iterations;
-    world.getSolverInfo().m_leastSquaresResidualThreshold = residual_threshold;
+    world.getSolverInfo().m_numIterations = sim.solver_iterations;
+    world.getSolverInfo().m_leastSquaresResidualThreshold = kSolverResidualThreshold;
+  }
+
+ private:
+  std::unique_ptr<btMultiBodyConstraintSolver> MakeSolver(const std::string& kind) {
+    if (kind == "direct") {
+      auto s = std::make_unique<DirectSolver>();
+      direct = s.get();
+      return s;
+    }
+    auto s = std::make_unique<WarmStartedSolver>();
+    gauss_seidel = s.get();
+    return s;
   }
 };
 

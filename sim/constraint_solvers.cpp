@@ -1,8 +1,136 @@
 #include "sim/constraint_solvers.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstddef>
 
 namespace valvesim {
+namespace {
+
+// Relative to each contact row's effective inverse mass: without it the pivoting failed in 3
+// of 4 steps with the hull against the panel, with it in 1 in 800 (1e-9 to 1e-4 alike).
+constexpr double kContactCompliance = 1e-6;
+
+double Dot(const btScalar* a, const btScalar* b, int n) {
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) sum += a[k] * b[k];
+  return sum;
+}
+
+}  // namespace
+
+bool DirectSolver::Gather() {
+  // Rigid bodies and rolling friction have rows this assembly does not cover.
+  if (m_tmpSolverContactConstraintPool.size() > 0 ||
+      m_tmpSolverNonContactConstraintPool.size() > 0 ||
+      m_multiBodyTorsionalFrictionContactConstraints.size() > 0 ||
+      m_multiBodySpinningFrictionContactConstraints.size() > 0) {
+    return false;
+  }
+  rows_.clear();
+  friction_of_.clear();
+  // Dantzig's friction bounds need every friction row after the rows they depend on.
+  for (int i = 0; i < m_multiBodyNonContactConstraints.size(); ++i) {
+    rows_.push_back(&m_multiBodyNonContactConstraints[i]);
+    friction_of_.push_back(-1);
+  }
+  const int first_normal = static_cast<int>(rows_.size());
+  first_contact_ = rows_.size();
+  for (int i = 0; i < m_multiBodyNormalContactConstraints.size(); ++i) {
+    rows_.push_back(&m_multiBodyNormalContactConstraints[i]);
+    friction_of_.push_back(-1);
+  }
+  for (int i = 0; i < m_multiBodyFrictionContactConstraints.size(); ++i) {
+    rows_.push_back(&m_multiBodyFrictionContactConstraints[i]);
+    friction_of_.push_back(first_normal + m_multiBodyFrictionContactConstraints[i].m_frictionIndex);
+  }
+  for (const btMultiBodySolverConstraint* r : rows_) {
+    if (r->m_multiBodyA == nullptr && r->m_multiBodyB == nullptr) return false;
+  }
+  return true;
+}
+
+double DirectSolver::Coupling(const btMultiBodySolverConstraint& i,
+                              const btMultiBodySolverConstraint& j) const {
+  // J_i M^-1 J_j^T: row i's Jacobian on each body times row j's unit-impulse velocity change there.
+  const auto side = [&](const btMultiBody* mb_i, int jac_i, const btMultiBody* mb_j, int jac_j) {
+    if (mb_i == nullptr || mb_i != mb_j) return 0.0;
+    return Dot(&m_data.m_jacobians[jac_i], &m_data.m_deltaVelocitiesUnitImpulse[jac_j],
+               mb_i->getNumDofs() + 6);
+  };
+  return side(i.m_multiBodyA, i.m_jacAindex, j.m_multiBodyA, j.m_jacAindex) +
+         side(i.m_multiBodyA, i.m_jacAindex, j.m_multiBodyB, j.m_jacBindex) +
+         side(i.m_multiBodyB, i.m_jacBindex, j.m_multiBodyA, j.m_jacAindex) +
+         side(i.m_multiBodyB, i.m_jacBindex, j.m_multiBodyB, j.m_jacBindex);
+}
+
+bool DirectSolver::Solve() {
+  const int n = static_cast<int>(rows_.size());
+  if (n == 0) return true;
+  const auto un = static_cast<std::size_t>(n);
+  a_.assign(un * un, 0.0);
+  b_.resize(un);
+  x_.assign(un, 0.0);
+  w_.assign(un, 0.0);
+  lo_.resize(un);
+  hi_.resize(un);
+  for (std::size_t i = 0; i < un; ++i) {
+    const btMultiBodySolverConstraint& r = *rows_[i];
+    for (std::size_t j = i; j < un; ++j) {
+      const double c = Coupling(r, *rows_[j]);
+      a_[i * un + j] = c;
+      a_[j * un + i] = c;
+    }
+    // A row Bullet disabled (zero effective mass) asks for nothing.
+    b_[i] = r.m_jacDiagABInv != 0 ? r.m_rhs / r.m_jacDiagABInv : 0.0;
+    if (a_[i * un + i] <= 0) return false;
+    // Contacts: a box's face on the panel gives 4 normal rows for 3 degrees of freedom, a
+    // singular A; this compliance (relative, physically nothing) keeps the pivots positive.
+    if (i >= first_contact_) a_[i * un + i] *= 1.0 + kContactCompliance;
+    lo_[i] = r.m_lowerLimit;
+    hi_[i] = r.m_upperLimit;
+  }
+  if (!btSolveDantzigLCP(n, a_.data(), x_.data(), b_.data(), w_.data(), /*nub=*/0, lo_.data(),
+                         hi_.data(), friction_of_.data(), scratch_)) {
+    return false;
+  }
+  for (const btScalar v : x_) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+void DirectSolver::Apply() {
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    btMultiBodySolverConstraint& r = *rows_[i];
+    const btScalar delta = x_[i] - r.m_appliedImpulse;
+    r.m_appliedImpulse = x_[i];
+    if (btMultiBody* a = r.m_multiBodyA) {
+      btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[r.m_jacAindex];
+      a->applyDeltaVeeMultiDof2(dv, delta);
+      applyDeltaVee(dv, delta, r.m_deltaVelAindex, a->getNumDofs() + 6);
+    }
+    if (btMultiBody* b = r.m_multiBodyB) {
+      btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[r.m_jacBindex];
+      b->applyDeltaVeeMultiDof2(dv, delta);
+      applyDeltaVee(dv, delta, r.m_deltaVelBindex, b->getNumDofs() + 6);
+    }
+  }
+}
+
+btScalar DirectSolver::solveGroupCacheFriendlyIterations(
+    btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds, int num_manifolds,
+    btTypedConstraint** constraints, int num_constraints, const btContactSolverInfo& info,
+    btIDebugDraw* debug_drawer) {
+  if (Gather() && Solve()) {
+    Apply();
+    return 0;
+  }
+  ++fallbacks_;
+  return btMultiBodyConstraintSolver::solveGroupCacheFriendlyIterations(
+      bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info,
+      debug_drawer);
+}
 
 WarmStartedSolver::SolvedRow* WarmStartedSolver::Find(const btMultiBodyConstraint* c, int row) {
   for (SolvedRow& s : solved_) {

@@ -1,5 +1,18 @@
 #pragma once
-// Private to sim/world*: Bullet's multibody projected Gauss-Seidel solver, warm-started on its
+// Private to sim/world*: the two constraint solvers sim.solver chooses between, over the rows
+// Bullet builds each step for the multibody constraints and the contacts.
+//
+// DirectSolver ("direct") solves the step's rows as one boxed LCP, A x = b + w with lo <= x <= hi
+// and friction bounded by its contact's normal impulse, by Dantzig's pivoting (Bullet's
+// btSolveDantzigLCP): exact whatever the mass ratios, so the grasped closed chain (below) is
+// solved in one go. A is assembled here from the multibody rows (J_i M^-1 J_j^T from Bullet's
+// Jacobians and unit-impulse velocity changes); Bullet's own btMultiBodyMLCPConstraintSolver is
+// not used because its assembly reads the rigid-body pool at index -1 for rows against the fixed
+// world (every servo row), which made its pivoting fail at random. A step whose pivoting fails,
+// or that has rows this assembly does not cover (rigid bodies, rolling friction), is solved by
+// Gauss-Seidel instead and counted.
+//
+// WarmStartedSolver ("gauss_seidel") is Bullet's projected Gauss-Seidel, warm-started on its
 // joint rows.
 //
 // Bullet builds the rows of the multibody constraints (the arm's servos, the valves' friction and
@@ -19,10 +32,37 @@
 // Deterministic: rows are matched by (constraint, row) in the solver's order; no clock, no
 // unordered container. No allocation per step once the set of rows has been seen.
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/MLCPSolvers/btDantzigLCP.h>
 
 #include <vector>
 
 namespace valvesim {
+
+class DirectSolver final : public btMultiBodyConstraintSolver {
+ public:
+  /// Steps solved by Gauss-Seidel because the direct solve failed or did not apply.
+  int fallbacks() const { return fallbacks_; }
+
+ protected:
+  btScalar solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int num_bodies,
+                                             btPersistentManifold** manifolds, int num_manifolds,
+                                             btTypedConstraint** constraints, int num_constraints,
+                                             const btContactSolverInfo& info,
+                                             btIDebugDraw* debug_drawer) override;
+
+ private:
+  bool Gather();
+  double Coupling(const btMultiBodySolverConstraint& i, const btMultiBodySolverConstraint& j) const;
+  bool Solve();
+  void Apply();
+
+  std::vector<btMultiBodySolverConstraint*> rows_;
+  std::vector<btScalar> a_, b_, x_, w_, lo_, hi_;
+  std::size_t first_contact_ = 0;
+  std::vector<int> friction_of_;  // index in rows_ of a friction row's normal row, else -1
+  btDantzigScratchMemory scratch_;
+  int fallbacks_ = 0;
+};
 
 class WarmStartedSolver final : public btMultiBodyConstraintSolver {
  public:

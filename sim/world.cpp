@@ -9,7 +9,7 @@ namespace valvesim {
 
 World::Impl::Impl(const Scenario& s)
     : scenario(s),
-      bullet(s.sim.solver_iterations, kSolverResidualThreshold),
+      bullet(s.sim),
       vehicle(s, &bullet),
       panel(s, &bullet),
       servos(s, &bullet, vehicle.body()),
@@ -154,7 +154,13 @@ bool World::camera_occluded() const { return impl_->perturbations.CameraOccluded
 const ContactStats& World::contact_stats() const { return impl_->contacts.stats(); }
 
 int World::solver_iterations_last_step() const {
-  return impl_->bullet.solver.iterations_last_step();
+  const BulletWorld& b = impl_->bullet;
+  return b.gauss_seidel != nullptr ? b.gauss_seidel->iterations_last_step() : 0;
+}
+
+int World::solver_fallbacks() const {
+  const BulletWorld& b = impl_->bullet;
+  return b.direct != nullptr ? b.direct->fallbacks() : 0;
 }
 
 SceneState World::scene_state() const {

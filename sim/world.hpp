@@ -138,9 +138,12 @@ class World {
   /// Whether the camera sees nothing in this step (scenario.camera_occlusions).
   bool camera_occluded() const;
   const ContactStats& contact_stats() const;
-  /// Constraint-solver iterations the last step ran: <= sim.solver_iterations, fewer once the
-  /// warm-started rows meet the residual threshold (sim/constraint_solvers.hpp).
+  /// Gauss-Seidel iterations the last step ran with sim.solver "gauss_seidel": <=
+  /// sim.solver_iterations, fewer once the warm-started rows meet the residual threshold
+  /// (sim/constraint_solvers.hpp); 0 with "direct".
   int solver_iterations_last_step() const;
+  /// Steps the direct solver handed to Gauss-Seidel so far (0 with "gauss_seidel").
+  int solver_fallbacks() const;
   /// What the camera sees now (true state), for the renderer.
   SceneState scene_state() const;
   /// The robot parts that touch the panel or a valve now: runs the collision detection on the

@@ -28,6 +28,8 @@ inline std::vector<BadInputCase> ScenarioCases() {
   const Patch patches[] = {
       {"PhysicsStepZero", R"({"sim": {"physics_dt_s": 0}})", "/sim/physics_dt_s",
        "expected a number in [1e-05, 0.01]"},
+      {"UnknownSolver", R"({"sim": {"solver": "newton"}})", "/sim/solver",
+       "expected one of \"gauss_seidel\", \"direct\""},
       {"SeedNegative", R"({"seed": -1})", "/seed", "expected a non-negative integer"},
       {"SeedTooLarge", R"({"seed": 18446744073709551616})", "/seed",
        "expected a non-negative integer"},
