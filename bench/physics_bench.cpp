@@ -51,14 +51,16 @@ void Warm(World* w, int steps) {
 
 // Vehicle hovering, arm holding its pose, nothing touching.
 void BM_StepHovering(benchmark::State& state, std::int64_t iterations) {
-  World w(OpenWater(iterations));
+  const Scenario s = OpenWater(iterations);
+  World w(s);
   Warm(&w, 100);
   StepAndCount(state, &w);
 }
 
 // Arm moving between two poses at the speed limit, thrusters on.
 void BM_StepArmMoving(benchmark::State& state, std::int64_t iterations) {
-  World w(OpenWater(iterations));
+  const Scenario s = OpenWater(iterations);
+  World w(s);
   const std::array<double, 5> u = {0.3, 0.3, 0.2, 0.2, 0.1};
   w.SetThrusterCommands(u);
   const ArmJoints a(0.2, 0.9, -0.5, 1.0), b(0.6, 1.3, -0.1, -1.0);
@@ -72,7 +74,8 @@ void BM_StepArmMoving(benchmark::State& state, std::int64_t iterations) {
 
 // Valve grasped and turning with the wrist: the closed chain vehicle-arm-valve-panel.
 void BM_StepGraspedTurning(benchmark::State& state, std::int64_t iterations) {
-  World w(AtValve(iterations));
+  const Scenario s = AtValve(iterations);
+  World w(s);
   w.CloseGripper();
   Warm(&w, 1000);
   if (w.gripper().phase != GripperPhase::kGrasped) state.SkipWithError("no grasp");

@@ -83,8 +83,10 @@ struct TouchingPair {
 class World {
  public:
   /// Builds everything at the scenario's initial state. Precondition: the scenario passed
-  /// ValidateScenario (the loader ensures it); aborts on broken invariants.
+  /// ValidateScenario (the loader ensures it); aborts on broken invariants. The World keeps a
+  /// reference to the scenario, which must outlive it (a temporary cannot bind).
   explicit World(const Scenario& scenario);
+  explicit World(Scenario&&) = delete;
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
