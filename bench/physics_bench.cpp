@@ -87,14 +87,8 @@ void BM_StepGraspedTurning(benchmark::State& state, std::int64_t iterations) {
 void BM_StepInContact(benchmark::State& state, std::int64_t iterations) {
   Scenario s;
   SetSolver(&s, iterations);
-  s.panel.width_m = 3.0;
-  s.panel.height_m = 3.0;
-  PushParams push;
-  push.duration_s = 3600.0;
-  push.force_N = Vec3(120.0, 0.0, 0.0);
-  push.frame = "world";
+  PushAgainstAWall(&s);
   s.sim.duration_s = 7200.0;
-  s.perturbations.push_back(push);
   World w(s);
   Warm(&w, 8000);
   if (w.contact_stats().pairs_in_contact == 0) state.SkipWithError("not in contact");

@@ -19,6 +19,20 @@ double Dot(const btScalar* a, const btScalar* b, int n) {
 
 }  // namespace
 
+void MultiBodyRowSolver::AddImpulse(btMultiBodySolverConstraint* r, btScalar impulse) {
+  r->m_appliedImpulse += impulse;
+  if (btMultiBody* a = r->m_multiBodyA) {
+    btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[r->m_jacAindex];
+    a->applyDeltaVeeMultiDof2(dv, impulse);
+    applyDeltaVee(dv, impulse, r->m_deltaVelAindex, a->getNumDofs() + 6);
+  }
+  if (btMultiBody* b = r->m_multiBodyB) {
+    btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[r->m_jacBindex];
+    b->applyDeltaVeeMultiDof2(dv, impulse);
+    applyDeltaVee(dv, impulse, r->m_deltaVelBindex, b->getNumDofs() + 6);
+  }
+}
+
 bool DirectSolver::Gather() {
   // Rigid bodies and rolling friction have rows this assembly does not cover.
   if (m_tmpSolverContactConstraintPool.size() > 0 ||
@@ -34,7 +48,6 @@ bool DirectSolver::Gather() {
     rows_.push_back(&m_multiBodyNonContactConstraints[i]);
     friction_of_.push_back(-1);
   }
-  const int first_normal = static_cast<int>(rows_.size());
   first_contact_ = rows_.size();
   for (int i = 0; i < m_multiBodyNormalContactConstraints.size(); ++i) {
     rows_.push_back(&m_multiBodyNormalContactConstraints[i]);
@@ -42,7 +55,8 @@ bool DirectSolver::Gather() {
   }
   for (int i = 0; i < m_multiBodyFrictionContactConstraints.size(); ++i) {
     rows_.push_back(&m_multiBodyFrictionContactConstraints[i]);
-    friction_of_.push_back(first_normal + m_multiBodyFrictionContactConstraints[i].m_frictionIndex);
+    friction_of_.push_back(static_cast<int>(first_contact_) +
+                           m_multiBodyFrictionContactConstraints[i].m_frictionIndex);
   }
   for (const btMultiBodySolverConstraint* r : rows_) {
     if (r->m_multiBodyA == nullptr && r->m_multiBodyB == nullptr) return false;
@@ -81,7 +95,8 @@ bool DirectSolver::Solve() {
       a_[i * un + j] = c;
       a_[j * un + i] = c;
     }
-    // A row Bullet disabled (zero effective mass) asks for nothing.
+    // A row Bullet disabled (zero effective mass) has no velocity target; with a zero diagonal
+    // the step goes to Gauss-Seidel, as a row without effect cannot be pivoted on.
     b_[i] = r.m_jacDiagABInv != 0 ? r.m_rhs / r.m_jacDiagABInv : 0.0;
     if (a_[i * un + i] <= 0) return false;
     // Contacts: a box's face on the panel gives 4 normal rows for 3 degrees of freedom, a
@@ -101,21 +116,8 @@ bool DirectSolver::Solve() {
 }
 
 void DirectSolver::Apply() {
-  for (std::size_t i = 0; i < rows_.size(); ++i) {
-    btMultiBodySolverConstraint& r = *rows_[i];
-    const btScalar delta = x_[i] - r.m_appliedImpulse;
-    r.m_appliedImpulse = x_[i];
-    if (btMultiBody* a = r.m_multiBodyA) {
-      btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[r.m_jacAindex];
-      a->applyDeltaVeeMultiDof2(dv, delta);
-      applyDeltaVee(dv, delta, r.m_deltaVelAindex, a->getNumDofs() + 6);
-    }
-    if (btMultiBody* b = r.m_multiBodyB) {
-      btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[r.m_jacBindex];
-      b->applyDeltaVeeMultiDof2(dv, delta);
-      applyDeltaVee(dv, delta, r.m_deltaVelBindex, b->getNumDofs() + 6);
-    }
-  }
+  for (std::size_t i = 0; i < rows_.size(); ++i)
+    AddImpulse(rows_[i], x_[i] - rows_[i]->m_appliedImpulse);
 }
 
 btScalar DirectSolver::solveGroupCacheFriendlyIterations(
@@ -145,19 +147,8 @@ void WarmStartedSolver::WarmStart(btMultiBodySolverConstraint* r) {
   if (s == nullptr || s->step != step_ - 1) return;
   const btScalar impulse = std::clamp(r->m_orgConstraint->getAppliedImpulse(r->m_orgDofIndex),
                                       r->m_lowerLimit, r->m_upperLimit);
-  if (impulse == 0) return;
-  r->m_appliedImpulse = impulse;
-  // As the iterations do: into the solver's velocity increments and the bodies' pending ones.
-  if (btMultiBody* a = r->m_multiBodyA) {
-    btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[r->m_jacAindex];
-    a->applyDeltaVeeMultiDof2(dv, impulse);
-    applyDeltaVee(dv, impulse, r->m_deltaVelAindex, a->getNumDofs() + 6);
-  }
-  if (btMultiBody* b = r->m_multiBodyB) {
-    btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[r->m_jacBindex];
-    b->applyDeltaVeeMultiDof2(dv, impulse);
-    applyDeltaVee(dv, impulse, r->m_deltaVelBindex, b->getNumDofs() + 6);
-  }
+  // Bullet zeroed the row's applied impulse when it built it.
+  if (impulse != 0) AddImpulse(r, impulse);
 }
 
 btScalar WarmStartedSolver::solveGroupCacheFriendlySetup(

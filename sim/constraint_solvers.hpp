@@ -38,7 +38,16 @@
 
 namespace valvesim {
 
-class DirectSolver final : public btMultiBodyConstraintSolver {
+/// What both solvers share: putting an impulse on a row outside Bullet's iterations.
+class MultiBodyRowSolver : public btMultiBodyConstraintSolver {
+ protected:
+  /// Adds `impulse` to row r's applied impulse as Bullet's iterations do: into the solver's
+  /// velocity increments and the bodies' pending ones (Bullet 3.24 updates the bodies during the
+  /// iterations, DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS).
+  void AddImpulse(btMultiBodySolverConstraint* r, btScalar impulse);
+};
+
+class DirectSolver final : public MultiBodyRowSolver {
  public:
   /// Steps solved by Gauss-Seidel because the direct solve failed or did not apply.
   int fallbacks() const { return fallbacks_; }
@@ -64,7 +73,7 @@ class DirectSolver final : public btMultiBodyConstraintSolver {
   int fallbacks_ = 0;
 };
 
-class WarmStartedSolver final : public btMultiBodyConstraintSolver {
+class WarmStartedSolver final : public MultiBodyRowSolver {
  public:
   /// Solver iterations run in the last step (summed over its islands).
   int iterations_last_step() const { return iterations_last_step_; }

@@ -79,13 +79,7 @@ TEST(ConstraintSolver, TheDirectSolverGivesBitIdenticalRunsWithTheHullInContact)
   const auto run = [] {
     Scenario s;
     s.sim.solver = "direct";
-    s.panel.width_m = 3.0;
-    s.panel.height_m = 3.0;
-    PushParams push;
-    push.duration_s = 3600.0;
-    push.force_N = Vec3(120.0, 0.0, 0.0);
-    push.frame = "world";
-    s.perturbations.push_back(push);
+    PushAgainstAWall(&s);
     World w(s);
     RunFor(&w, 6.0, s.sim.physics_dt_s);
     EXPECT_GT(w.contact_stats().pairs_in_contact, 0);

@@ -14,4 +14,14 @@ void StartAtNominalGrasp(Scenario* s, int valve_index, double valve_angle_rad,
   s->arm.roll.initial_rad = q[3] + roll_offset_rad;
 }
 
+void PushAgainstAWall(Scenario* s) {
+  s->panel.width_m = 3.0;
+  s->panel.height_m = 3.0;
+  PushParams push;
+  push.duration_s = 3600.0;
+  push.force_N = Vec3(120.0, 0.0, 0.0);
+  push.frame = "world";
+  s->perturbations.push_back(push);
+}
+
 }  // namespace valvesim

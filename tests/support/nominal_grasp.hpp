@@ -1,6 +1,6 @@
 #pragma once
-// Scenarios that start at the nominal grasp: the demanding configuration (arm stretched, E on
-// the handle) of several tests and benchmarks.
+// Scenarios several tests and benchmarks share: starting at the nominal grasp, the demanding
+// configuration (arm stretched, E on the handle); and the hull pushed against a wall.
 #include "core/arm_ik.hpp"
 #include "core/scenario.hpp"
 
@@ -10,5 +10,9 @@ namespace valvesim {
 /// vehicle at NominalHoverX_WB, the arm at NominalGraspJoints, roll + roll_offset_rad.
 void StartAtNominalGrasp(Scenario* s, int valve_index, double valve_angle_rad = 0.0,
                          double roll_offset_rad = 0.0);
+
+/// Makes the panel wall-sized (3 x 3 m) and pushes the vehicle into it with 120 N in W for an
+/// hour: after about 8 s the hull and arm touch it every step.
+void PushAgainstAWall(Scenario* s);
 
 }  // namespace valvesim
