@@ -40,6 +40,12 @@ and random. Episodes are numbered in a fixed order: condition, then grid cell, t
 Before anything runs, the sweep file and every expanded episode are validated (`valvesim
 validate` with the episode's overrides): a bad pointer or value is exit 2, naming the sweep
 file, the key's place in it and valvesim's message. Limits: at most 100000 episodes.
+An episode whose robot starts touching the panel is such an error too, unless the sweep says
+"starts_in_contact": "skip" (default "refuse"): a range of starts that reaches into the panel
+then runs the episodes whose start is free of contact, and records the others in
+manifest.json ("not_run": valvesim's message, naming the touching parts) and in the summaries
+(status not_run; a column of their count), in no success rate. Any other problem still stops
+the sweep.
 
   sweep.py plan SWEEP -o DIR        validate; write DIR/jobs.txt (one shell command per
                                     episode) and DIR/manifest.json
@@ -101,22 +107,29 @@ def job_line(binary, base, out_dir, ep):
             "(its lock is held): skipped' >&2; [ $rc -le 1 ]")
 
 
-def manifest_doc(sweep, eps):
+def manifest_doc(sweep, eps, skipped):
     conds = [{"name": c["name"], "description": c["description"]} for c in sweep["conditions"]]
     grid = []
     for c in sweep["conditions"]:
         grid += [k for k in c["grid"] if k not in grid]
+    docs = []
+    for ep in eps:
+        doc = {k: ep[k] for k in ("episode", "condition", "cell", "seed", "params")}
+        if ep["episode"] in skipped:
+            doc["not_run"] = skipped[ep["episode"]]
+        docs.append(doc)
     return {"sweep": {"name": sweep["name"], "description": sweep["description"],
                       "base": sweep["base"], "seed": sweep["seed"], "seeds": sweep["seeds"],
                       "grid": grid, "conditions": conds},
-            "episodes": [{k: ep[k] for k in ("episode", "condition", "cell", "seed", "params")}
-                         for ep in eps]}
+            "episodes": docs}
 
 
-def plan(sweep, out_dir, binary, resume=False):
-    """Writes DIR/jobs.txt and DIR/manifest.json; returns the episodes (dicts)."""
+def plan(sweep, out_dir, binary, resume=False, skipped=None):
+    """Writes DIR/jobs.txt (the episodes to run: not those in `skipped`, {id: why}) and
+    DIR/manifest.json; returns the episodes (dicts) and a job line for each."""
+    skipped = skipped or {}
     eps = list(episodes(sweep))
-    doc = manifest_doc(sweep, eps)
+    doc = manifest_doc(sweep, eps, skipped)
     manifest_path = os.path.join(out_dir, "manifest.json")
     if resume and os.path.exists(manifest_path):
         old = sweep_runner.read_manifest(out_dir)
@@ -125,7 +138,9 @@ def plan(sweep, out_dir, binary, resume=False):
                              "(the episodes differ): use another -o, or run without --resume")
     os.makedirs(os.path.join(out_dir, "runs"), exist_ok=True)
     lines = [job_line(binary, sweep["base"], out_dir, ep) for ep in eps]
-    write_atomic(os.path.join(out_dir, "jobs.txt"), "\n".join(lines) + "\n")
+    write_atomic(os.path.join(out_dir, "jobs.txt"),
+                 "".join(line + "\n" for ep, line in zip(eps, lines)
+                         if ep["episode"] not in skipped))
     write_atomic(manifest_path, json.dumps(doc, indent=2) + "\n")
     return eps, lines
 
@@ -140,15 +155,23 @@ def write_atomic(path, text):
 def prepare(args):
     """Loads and validates the sweep, plans it; returns (episodes, job lines, pending indices)."""
     sweep = load_sweep(args.sweep)
-    sweep_runner.validate(sweep, list(episodes(sweep)), args.binary,
-                          getattr(args, "jobs", None) or os.cpu_count() or 1)
-    eps, lines = plan(sweep, args.out, args.binary, resume=args.resume)
-    pending = [i for i, ep in enumerate(eps)
-               if not (args.resume and sweep_runner.finished(args.out, ep["episode"]))]
+    skipped = sweep_runner.validate(sweep, list(episodes(sweep)), args.binary,
+                                    getattr(args, "jobs", None) or os.cpu_count() or 1)
+    report_skipped(skipped, sweep)
+    eps, lines = plan(sweep, args.out, args.binary, resume=args.resume, skipped=skipped)
+    pending = [i for i, ep in enumerate(eps) if ep["episode"] not in skipped and
+               not (args.resume and sweep_runner.finished(args.out, ep["episode"]))]
     if args.resume:
         print(f"sweep: --resume: {len(eps) - len(pending)} of {len(eps)} episodes already have "
               "a result", file=sys.stderr)
     return eps, lines, pending
+
+
+def report_skipped(skipped, sweep):
+    if skipped:
+        print(f"sweep: {len(skipped)} of {len(list(episodes(sweep)))} episodes start with the "
+              "robot touching the panel (\"starts_in_contact\": \"skip\"): recorded as not "
+              "run, not counted in the success rates", file=sys.stderr)
 
 
 def run(args):
@@ -166,7 +189,8 @@ def run(args):
     if args.sshloginfile:
         cmd += ["--sshloginfile", args.sshloginfile]
     print(f"sweep: {len(pending)} episodes to run, {args.jobs} at a time", file=sys.stderr)
-    progress = sweep_runner.Progress(args.out, [ep["episode"] for ep in eps])
+    progress = sweep_runner.Progress(args.out,
+                                     sweep_runner.runnable(sweep_runner.read_manifest(args.out)))
     with open(pending_file) as jobs:
         rc = sweep_runner.run_child(cmd, stdin=jobs, progress=progress if mode == "lines" else None)
     if rc.signal:
@@ -203,7 +227,8 @@ def slurm(args):
     if not args.wait:
         print(f"sweep: follow it with: {sys.argv[0]} status {args.out}", file=sys.stderr)
         return 0
-    progress = sweep_runner.Progress(args.out, [ep["episode"] for ep in eps])
+    progress = sweep_runner.Progress(args.out,
+                                     sweep_runner.runnable(sweep_runner.read_manifest(args.out)))
     sig = sweep_runner.wait_for_slurm(job, progress, args.poll_s)
     if sig:
         return 128 + sig
@@ -212,7 +237,7 @@ def slurm(args):
 
 def status(args):
     manifest = sweep_runner.read_manifest(args.out)
-    progress = sweep_runner.Progress(args.out, [ep["episode"] for ep in manifest["episodes"]])
+    progress = sweep_runner.Progress(args.out, sweep_runner.runnable(manifest))
     print(progress.line())
     return 0
 
@@ -249,10 +274,11 @@ def main(argv):
     try:
         if args.command == "plan":
             sweep = load_sweep(args.sweep)
-            sweep_runner.validate(sweep, list(episodes(sweep)), args.binary, args.jobs)
-            eps, _ = plan(sweep, args.out, args.binary, resume=args.resume)
-            print(f"sweep: {len(eps)} episodes in {os.path.join(args.out, 'jobs.txt')}",
-                  file=sys.stderr)
+            skipped = sweep_runner.validate(sweep, list(episodes(sweep)), args.binary, args.jobs)
+            report_skipped(skipped, sweep)
+            eps, _ = plan(sweep, args.out, args.binary, resume=args.resume, skipped=skipped)
+            print(f"sweep: {len(eps) - len(skipped)} episodes in "
+                  f"{os.path.join(args.out, 'jobs.txt')}", file=sys.stderr)
             return 0
         if args.command == "run":
             return run(args)

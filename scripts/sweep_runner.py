@@ -69,9 +69,22 @@ def source_of(message, ep):
     return ep["source"].get(best) if best else None
 
 
+# What `valvesim validate` says of a scenario whose robot starts touching the panel
+# (sim/initial_state.cpp); tests/scripts/sweep_run_test.py checks it against valvesim.
+IN_CONTACT = "the initial state is in contact:"
+
+
+def starts_in_contact(message):
+    """True when every problem of an episode is its initial state touching the panel."""
+    lines = [line for line in message.splitlines() if line.strip()]
+    return bool(lines) and all(IN_CONTACT in line for line in lines)
+
+
 def validate(sweep, eps, binary, jobs):
     """Validates the base scenario and every distinct set of overrides (in `jobs` processes);
-    raises SweepError naming each bad key's place in the sweep file, before anything has run."""
+    raises SweepError naming each bad key's place in the sweep file, before anything has run.
+    With "starts_in_contact": "skip", an episode whose only problem is a start in contact is
+    not an error: returns {episode id: valvesim's message} of those (else {})."""
     path = sweep["path"]
     r = run_validate([binary, "validate", sweep["base"]])
     if r.returncode != 0:
@@ -89,8 +102,16 @@ def validate(sweep, eps, binary, jobs):
                                                             ic[0]), enumerate(chunks)))
     failures = [(chunk[k], msg) for chunk, problems in zip(chunks, found)
                 for k, msg in sorted(problems.items())]
+    skipped = {}
+    if sweep.get("starts_in_contact") == "skip":
+        for ep, msg in failures:
+            if starts_in_contact(msg):
+                for same in sharing[json.dumps(ep["params"], sort_keys=True)]:
+                    skipped[same["episode"]] = msg
+        failures = [(ep, msg) for ep, msg in failures if not starts_in_contact(msg)]
     if failures:
         raise SweepError(invalid_report(path, failures, sharing, len(eps)))
+    return skipped
 
 
 def invalid_report(path, failures, sharing, total):
@@ -135,9 +156,13 @@ def finished(out_dir, episode):
     return sweep_stats.read_metrics(path)[0] == "finished"
 
 
+def runnable(manifest):
+    """The ids of the episodes planned to run (not those recorded as not run)."""
+    return [e["episode"] for e in manifest["episodes"] if "not_run" not in e]
+
+
 def unfinished(out_dir):
-    return [e["episode"] for e in read_manifest(out_dir)["episodes"]
-            if not finished(out_dir, e["episode"])]
+    return [e for e in runnable(read_manifest(out_dir)) if not finished(out_dir, e)]
 
 
 def aggregate(out_dir):
@@ -157,7 +182,7 @@ def aggregate(out_dir):
     md = sweep_stats.markdown(table, f"sweep {name}: {len(rows)} episodes")
     write(out_dir, "summary.md", md)
     print(md, end="")
-    missing = sum(1 for r in rows if r["status"] != "finished")
+    missing = sum(1 for r in rows if r["status"] not in ("finished", "not_run"))
     if missing:
         print(f"sweep: {missing} of {len(rows)} episodes missing ({len(problems)} unreadable)",
               file=sys.stderr)

@@ -18,7 +18,9 @@ MAX_EPISODES = 100_000
 MAX_SEED = 2**64 - 1  # valvesim's seed is an unsigned 64-bit integer
 
 SECTIONS = ("set", "grid", "random")
-TOP_KEYS = {"name", "description", "base", "seed", "seeds", "conditions"} | set(SECTIONS)
+TOP_KEYS = ({"name", "description", "base", "seed", "seeds", "conditions", "starts_in_contact"} |
+            set(SECTIONS))
+STARTS_IN_CONTACT = ("refuse", "skip")
 CONDITION_KEYS = {"description"} | set(SECTIONS)
 RANDOM_KINDS = ("uniform", "integer", "choice", "horizontal")
 
@@ -178,6 +180,11 @@ def load_sweep(path):
         ld.error("/seed", f"expected an integer in [0, 2^64 - 1] (the sweep's seed for its "
                  f"random draws), got {json.dumps(sweep['seed'])}")
     sweep["seeds"] = ld.seeds(doc.get("seeds", [1]))
+    sweep["starts_in_contact"] = doc.get("starts_in_contact", "refuse")
+    if sweep["starts_in_contact"] not in STARTS_IN_CONTACT:
+        ld.error("/starts_in_contact", "expected \"refuse\" (an episode whose robot starts "
+                 "touching the panel makes the sweep invalid) or \"skip\" (it is recorded as not "
+                 f"run), got {json.dumps(sweep['starts_in_contact'])}")
     top = {name: ld.section(f"/{name}", name, doc.get(name, {})) for name in SECTIONS}
     sweep["conditions"] = conditions(ld, doc.get("conditions"), top)
     if ld.errors:

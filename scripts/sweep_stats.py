@@ -1,7 +1,8 @@
 """Aggregation of a sweep's results (used by scripts/sweep.py aggregate).
 
 Reads every episode's metrics.json named by DIR/manifest.json, tolerating missing and corrupt
-files (each reported by path and counted, never a traceback), and writes:
+files (each reported by path and counted, never a traceback; an episode the manifest marks
+"not_run", a start in contact skipped by the sweep, is counted apart and in no rate), and writes:
   summary.csv         one row per episode: its condition, seed, parameters, status and metrics
   summary_groups.csv  one row per condition and per (condition, grid cell): counts, success
                       rate with its 95% Wilson interval, grasp error median and p90, outcomes
@@ -68,7 +69,10 @@ def collect(out_dir, manifest):
             if k not in param_keys:
                 param_keys.append(k)
         path = os.path.join(out_dir, "runs", ep["episode"], "metrics.json")
-        status, metrics, problem = read_metrics(path)
+        if "not_run" in ep:  # planned not to run: the robot starts touching the panel
+            status, metrics, problem = "not_run", {"reason": ep["not_run"]}, None
+        else:
+            status, metrics, problem = read_metrics(path)
         row["status"] = status
         row["finished"] = status == "finished"
         if problem:
@@ -99,6 +103,7 @@ def group_stats(rows):
     return {"episodes": len(rows), "finished": len(finished),
             "missing": sum(1 for r in rows if r["status"] == "missing"),
             "unreadable": sum(1 for r in rows if r["status"] == "unreadable"),
+            "not_run": sum(1 for r in rows if r["status"] == "not_run"),
             "successes": ok, "success_rate": ok / len(finished) if finished else math.nan,
             "wilson_lo": lo, "wilson_hi": hi,
             "grasp_error_median_m": quantile(errors, 0.5),
@@ -129,10 +134,14 @@ def fmt_mm(x):
 
 
 def markdown(table_groups, title):
+    # The column of episodes not run (starts in contact) only when a sweep has some.
+    not_run = any(s["not_run"] for _, _, s in table_groups)
     lines = [f"# {title}", "",
-             "| condition | grid cell | episodes | finished | missing | success | rate | 95% CI "
-             "| grasp error median / p90 (mm) | outcomes |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| condition | grid cell | episodes | " + ("not run (start in contact) | " if not_run
+                                                       else "") +
+             "finished | missing | success | rate | 95% CI | grasp error median / p90 (mm) "
+             "| outcomes |",
+             "|---|---|---|" + ("---|" if not_run else "") + "---|---|---|---|---|---|---|"]
     for cond, label, s in table_groups:
         ci = ("-" if s["finished"] == 0 else
               f"{fmt_pct(s['wilson_lo'])}-{fmt_pct(s['wilson_hi'])}")
@@ -141,7 +150,8 @@ def markdown(table_groups, title):
         if s["unreadable"]:
             missing += f" ({s['unreadable']} unreadable)"
         lines.append(
-            f"| {cond or 'all'} | {label or 'all'} | {s['episodes']} | {s['finished']} | "
+            f"| {cond or 'all'} | {label or 'all'} | {s['episodes']} | "
+            + (f"{s['not_run']} | " if not_run else "") + f"{s['finished']} | "
             f"{missing} | {s['successes']}/{s['finished']} | {fmt_pct(s['success_rate'])} | {ci} "
             f"| {fmt_mm(s['grasp_error_median_m'])} / {fmt_mm(s['grasp_error_p90_m'])} "
             f"| {outcomes} |")
@@ -176,6 +186,6 @@ def group_rows(table_groups):
     return out
 
 
-GROUP_HEADER = ["condition", "cell", "episodes", "finished", "missing", "unreadable",
+GROUP_HEADER = ["condition", "cell", "episodes", "not_run", "finished", "missing", "unreadable",
                 "successes", "success_rate", "wilson_lo", "wilson_hi", "grasp_error_median_m",
                 "grasp_error_p90_m", "outcomes"]

@@ -165,6 +165,45 @@ class SweepRunTest(unittest.TestCase):
                 self.assertNotIn("Traceback", r.stderr)
                 self.assertFalse(os.path.exists(out), "no output before validation passes")
 
+    def test_starts_in_contact_are_refused_or_recorded_as_not_run(self):
+        # x 0.25 m toward the panel puts the arm's ready pose into it; x 0 is the nominal start.
+        doc = {"base": BASE, "seeds": [1], "set": {"camera/mode": "model"},
+               "grid": {"vehicle/initial_position_W_m/0": [0.25, 0.0]}}
+        refused = os.path.join(self.dir, "refused")
+        r = self.sweep("run", self.write(doc), "-o", refused, check=False)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("the initial state is in contact: arm_wrist touches panel", r.stderr)
+        self.assertIn("nothing was run", r.stderr)
+        self.assertFalse(os.path.exists(refused))
+        # Skipped: the start in contact is recorded, not run, and in no rate; the other runs.
+        doc["starts_in_contact"] = "skip"
+        out = os.path.join(self.dir, "skipped")
+        r = self.sweep("run", self.write(doc), "-o", out, "--jobs", "2", "--progress", "none")
+        self.assertIn("1 of 2 episodes start with the robot touching the panel", r.stderr)
+        self.assertEqual(sorted(d for d in os.listdir(os.path.join(out, "runs"))
+                                if d.startswith("ep")), ["ep00001"])
+        with open(os.path.join(out, "manifest.json")) as f:
+            eps = json.load(f)["episodes"]
+        self.assertIn("arm_wrist touches panel", eps[0]["not_run"])
+        self.assertNotIn("not_run", eps[1])
+        with open(os.path.join(out, "summary.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual([r["status"] for r in rows], ["not_run", "finished"])
+        self.assertIn("touches panel", rows[0]["reason"])
+        self.assertEqual(rows[1]["outcome"], "turned")
+        self.assertIn("| all | vehicle/initial_position_W_m/0=0.25 | 1 | 1 | 0 | 0 | 0/0 | - | - |",
+                      r.stdout)
+        self.assertIn("| all | vehicle/initial_position_W_m/0=0.0 | 1 | 0 | 1 | 0 | 1/1 | 100% |",
+                      r.stdout)
+        status = subprocess.run([sys.executable, SWEEP, "status", out], capture_output=True,
+                                text=True, timeout=60)
+        self.assertIn("1/1 episodes finished", status.stdout)
+        # A bad value is still an error with "skip": only a start in contact is skipped.
+        doc["set"]["vehicle/mass_kg"] = -1
+        r = self.sweep("run", self.write(doc), "-o", os.path.join(self.dir, "bad"), check=False)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("/vehicle/mass_kg: expected a number", r.stderr)
+
     def slow_sweep(self, count):
         # Episodes of a few seconds each (a 0.2 ms physics step), to be caught while running.
         return self.write({"base": BASE, "seeds": {"start": 1, "count": count},

@@ -161,6 +161,8 @@ class SweepSpecTest(unittest.TestCase):
             ({"base": "base.json", "conditions": {"a/b": {"grid": {"x": 1}}}},
              "/conditions/a~1b/grid/x: expected a non-empty array"),
             ({"base": "base.json", "sead": 1}, "/sead: unknown key"),
+            ({"base": "base.json", "starts_in_contact": "ignore"},
+             "/starts_in_contact: expected \"refuse\""),
             ({"base": "base.json", "seeds": {"count": 100001}}, "/seeds/count: must be <= 100000"),
             ({"base": "base.json", "seeds": {"count": 1000}, "grid": {"a": list(range(101))}},
              "expands to 101000 episodes, more than the limit"),
