@@ -42,6 +42,10 @@ double GraspAngleError(const Mat3& R_VE) {
   return std::min(RotationAngle(R_VE), RotationAngle(flip.transpose() * R_VE));
 }
 
+// Searching for the panel, the arm keeps this much beyond controller.keep_out_m from its
+// charted face (the controller's back-off hysteresis) before the vehicle turns.
+constexpr double kSearchKeepOutMargin_m = 0.02;
+
 // Retreat: E backs off the cross-bar along -z_V to this distance before reaching again.
 constexpr double kRetreatStandoff_m = 0.08;
 constexpr double kRetreatReached_m = 0.01;
@@ -180,8 +184,12 @@ void Intervention::WaitForValve(const InterventionInputs& in) {
     if (in.t_s - phase_start_s_ > task_.wait_for_valve_timeout_s) {
       Fail("lost_valve", "the panel was not detected within task.wait_for_valve_timeout_s", in.t_s);
     }
-    // Search: keep station where the vehicle is, facing the panel's charted place.
+    // Search: keep station where the vehicle is, facing the panel's charted place. But first
+    // the keep-out, against the charted face until the panel is seen: a start with the arm
+    // already near (or beside and past) the face backs straight away from it, since a turn
+    // would swing the arm into the panel.
     Hold(in);
+    if (BackOffFromChartedFace(in)) return;
     const Vec3 to_panel_W = scenario_.panel.position_W_m - in.X_WB.translation();
     cmd_.nu_B = station_keeping_.Update(in.X_WB, X_WB_hold_.translation(),
                                         std::atan2(to_panel_W.y(), to_panel_W.x()));
@@ -195,6 +203,22 @@ void Intervention::WaitForValve(const InterventionInputs& in) {
   }
   Enter(TaskPhase::kReach, in.t_s);
   Reach(in, *in.X_WV, 0.0);
+}
+
+bool Intervention::BackOffFromChartedFace(const InterventionInputs& in) {
+  const ControllerParams& c = scenario_.controller;
+  if (c.keep_out_m <= 0.0) return false;
+  const Pose3 X_WF = MakePose(scenario_.panel.R_WP(), scenario_.panel.position_W_m);
+  const Pose3 X_BF = in.X_WB.inverse() * X_WF;
+  const double needed_m = c.keep_out_m + kSearchKeepOutMargin_m;
+  const double short_m = needed_m - ArmFaceClearance_m(arm_, X_BF, in.q);
+  if (short_m <= 0.0) return false;
+  // Away along the face's normal (-z_F), as the controller's back-off; the hold moves along.
+  const Vec3 v_B = -c.keep_out_gain_1_s * short_m * X_BF.linear().col(2);
+  cmd_.nu_B = BodyVelocity::Zero();
+  cmd_.nu_B.head<3>() = v_B * std::min(1.0, c.max_surge_m_s / std::max(v_B.norm(), 1e-12));
+  hold_latched_ = false;  // station is kept where the back-off ends
+  return true;
 }
 
 bool Intervention::ReachMayGoOn(const InterventionInputs& in) {

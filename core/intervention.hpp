@@ -140,6 +140,9 @@ class Intervention {
   void Enter(TaskPhase phase, double t_s);
   void Fail(std::string outcome, std::string reason, double t_s);
   void WaitForValve(const InterventionInputs& in);
+  // Before the panel is seen: while the arm is within controller.keep_out_m (plus a margin) of
+  // the panel's charted face, commands the vehicle away along the face normal; true then.
+  bool BackOffFromChartedFace(const InterventionInputs& in);
   void Reach(const InterventionInputs& in, const Pose3& X_WV, double dt_s);
   // Pauses or resumes the reach on the valve estimate's uncertainty; false while paused (the
   // command then holds).

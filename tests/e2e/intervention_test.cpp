@@ -4,6 +4,7 @@
 // turned by task.turn_deg, the reproduction close to the demonstrations' mean.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <sstream>
 
 #include "app/commands.hpp"
@@ -158,6 +159,30 @@ TEST_F(InterventionTest, AStartTouchingThePanelIsABadScenario) {
     EXPECT_NE(what.find("touches panel"), std::string::npos) << what;
   }
   EXPECT_FALSE(std::filesystem::exists(dir_ / "touching" / "metrics.json"));
+}
+
+// A start free of contact but with the arm's ready pose beside the panel and past its face
+// (0.22 m nearer than nominal, 0.24 m aside): until the panel is first seen, the vehicle backs
+// away from its charted face instead of turning toward it (the turn swung the forearm into the
+// panel's side, 0.5 N s), and no part comes nearer the face than at the start.
+TEST_F(InterventionTest, ASearchFromBesideThePanelBacksOffBeforeItTurns) {
+  const std::string start = R"({"camera": {"mode": "model"}, "sim": {"duration_s": DURATION},
+    "vehicle": {"initial_position_W_m": [0.2213, 0.2408, 5.1141],
+                "initial_rpy_deg": [0.0, 0.0, 5.33]}})";
+  auto with = [&](const char* duration) {
+    std::string j = start;
+    j.replace(j.find("DURATION"), 8, duration);
+    return j;
+  };
+  const Json at_start = RunWithDemos(with("0.002"), "beside_t0");
+  const Json m = RunWithDemos(with("90"), "beside");
+  EXPECT_EQ(exit_code_, 0);
+  // From 0.33 m off the demonstrations' start the path cannot follow their mean: no bound on it.
+  ExpectTurned(m, Scenario{}, /*max_rms_m=*/std::numeric_limits<double>::infinity());
+  const double start_m = at_start["min_face_clearance_m"].get<double>();
+  EXPECT_LT(start_m, 0.0) << "the arm starts past the face plane";
+  EXPECT_GE(m["min_face_clearance_m"].get<double>(), start_m - 1e-3);
+  EXPECT_EQ(m["max_contact_impulse_Ns"].get<double>(), 0.0);
 }
 
 TEST_F(InterventionTest, WithoutACameraTheValveIsNeverFound) {
