@@ -122,8 +122,9 @@ Vec6 DmpReproducer::ToCoordinates(const Vec6& x, const Vec6& reference) const {
   return z;
 }
 
-void DmpReproducer::Reset(const Vec6& x0, const Vec6& xd0) {
+void DmpReproducer::Reset(const Vec6& x0, const Vec6& xd0, double tau0_s) {
   out_ = DmpStep{};
+  out_.tau_s = std::isfinite(tau0_s) ? std::clamp(tau0_s, 0.0, model_.duration_s) : 0.0;
   z_ = ToCoordinates(x0, z_start_);
   out_.x.head<3>() = x0.head<3>();
   out_.x.tail<3>() =
@@ -238,6 +239,18 @@ Vec6 MeanPoseAt(const DmpModel& model, double tau_s) {
   const std::size_t j = std::min(static_cast<std::size_t>(u), N - 2);
   const double f = u - static_cast<double>(j);
   return (1.0 - f) * model.mean_pose[j] + f * model.mean_pose[j + 1];
+}
+
+double PhaseAtDistance(const DmpModel& model, double distance_m) {
+  const std::size_t N = model.mean_pose.size();
+  if (!(distance_m > 0.0)) return model.duration_s;
+  const Vec3 goal = model.goal.head<3>();
+  for (std::size_t k = N; k-- > 0;) {
+    if ((model.mean_pose[k].head<3>() - goal).norm() >= distance_m) {
+      return model.duration_s * static_cast<double>(k) / static_cast<double>(N - 1);
+    }
+  }
+  return 0.0;
 }
 
 double RmsToDemoMean(const DmpModel& model, const std::vector<double>& tau_s,

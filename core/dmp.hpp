@@ -132,9 +132,10 @@ class DmpReproducer {
   explicit DmpReproducer(const DmpModel& model);
 
   /// Starts a reproduction at pose x0 (p_VE_V_m, rpy_VE_rad) with velocity xd0 (m/s, rpy
-  /// rates), phase s = 1. The orientation of x0 is taken in the representative nearest the
-  /// model's start: rpy moved by whole turns, or the rotation vector relative to R_goal.
-  void Reset(const Vec6& x0, const Vec6& xd0 = Vec6::Zero());
+  /// rates), at phase time tau0_s (clamped to [0, T]; 0: phase s = 1, the whole movement).
+  /// The orientation of x0 is taken in the representative nearest the model's start: rpy
+  /// moved by whole turns, or the rotation vector relative to R_goal.
+  void Reset(const Vec6& x0, const Vec6& xd0 = Vec6::Zero(), double tau0_s = 0.0);
 
   /// Advances by dt_s > 0 (in substeps <= params.max_substep_s; semi-implicit Euler).
   /// x_actual: the measured pose of E in V, or null. With phase "stopping" and a non-null
@@ -198,5 +199,10 @@ double RmsToDemoMean(const DmpModel& model, const DmpRollout& rollout);
 /// The mean demonstration pose at phase time tau_s (clamped to [0, T]), linear
 /// interpolation in model.mean_pose.
 Vec6 MeanPoseAt(const DmpModel& model, double tau_s);
+
+/// The phase time from which the rest of the learned movement is a re-approach from
+/// distance_m: the last tau_k = k T/(N-1) at which the demonstrations' mean position was at
+/// least distance_m from the goal position (0 if it never was; T if distance_m <= 0).
+double PhaseAtDistance(const DmpModel& model, double distance_m);
 
 }  // namespace valvesim

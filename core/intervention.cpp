@@ -359,9 +359,12 @@ void Intervention::Grasp(const InterventionInputs& in) {
 
 void Intervention::RetryOrFail(const InterventionInputs& in, std::string outcome,
                                std::string reason) {
-  // A re-approach replays the DMP from its start: allow its duration and the retreat.
+  // A re-approach plays the DMP's last part, from where the demonstrations were as far from
+  // the grasp as the retreat goes: allow that, the retreat, the grasp and the turn.
   const double turn_s = std::abs(DegToRad(task_.turn_deg)) / task_.turn_rate_rad_s;
-  const double needed_s = (dmp_ ? dmp_->model().duration_s : 0.0) + kRetreatTimeout_s +
+  const double reapproach_s =
+      dmp_ ? dmp_->model().duration_s - PhaseAtDistance(dmp_->model(), kRetreatStandoff_m) : 0.0;
+  const double needed_s = reapproach_s + kRetreatTimeout_s +
                           task_.grasp_settle_s + 2.0 * arm_.gripper.close_time_s + turn_s +
                           kTurnSettle_s;
   if (mode_ == Mode::kReproduce && retries_left_ > 0 &&
@@ -388,7 +391,12 @@ void Intervention::Retreat(const InterventionInputs& in) {
       (cmd_.X_VE.translation() - X_VE_standoff.translation()).norm() < kRetreatReached_m;
   if (!open || !(away || in.t_s - phase_start_s_ > kRetreatTimeout_s)) return;
   ee_controller_->Reset(in.X_WB);
-  dmp_->Reset(Vec6FromPose(cmd_.X_VE, dmp_->model().start.tail<3>()));
+  // The re-approach is the learned movement's end, from the phase at which the demonstrations
+  // were as far from the grasp as E is now (replaying it whole would first take E back out to
+  // where the demonstrations started).
+  const Vec6 x_VE = Vec6FromPose(cmd_.X_VE, dmp_->model().start.tail<3>());
+  const double from_goal_m = (x_VE.head<3>() - dmp_->model().goal.head<3>()).norm();
+  dmp_->Reset(x_VE, Vec6::Zero(), PhaseAtDistance(dmp_->model(), from_goal_m));
   played_out_s_.reset();
   Enter(TaskPhase::kReach, in.t_s);
 }

@@ -283,6 +283,51 @@ TEST(Dmp, WeightsAreNormalisedAndFiniteFarFromTheCentres) {
   EXPECT_NEAR(model.variance_s2, sigma * sigma, 1e-12);
 }
 
+// A re-approach after a failed grasp plays the learned movement's end: from the last phase at
+// which the demonstrations' mean was as far from the goal as E is, the reproduction goes on
+// toward the goal, never back out to where the demonstrations started.
+TEST(Dmp, AReapproachFromAPhaseGoesOnToTheGoal) {
+  const DmpModel model = LearnDmp(SyntheticDemos(), DmpParams{});
+  const Vec3 goal = model.goal.head<3>();
+  const double start_m = (model.start.head<3>() - goal).norm();
+  ASSERT_GT(start_m, 0.1);
+  const double d_m = 0.3 * start_m;
+  const double tau0 = PhaseAtDistance(model, d_m);
+  EXPECT_GT(tau0, 0.0);
+  EXPECT_LT(tau0, model.duration_s);
+  EXPECT_GE((MeanPoseAt(model, tau0).head<3>() - goal).norm(), d_m - 1e-12);
+  const std::size_t N = model.mean_pose.size();
+  for (std::size_t k = 0; k < N; ++k) {  // and the mean never gets that far again
+    if (model.duration_s * static_cast<double>(k) / (N - 1) > tau0 + 1e-9) {
+      EXPECT_LT((model.mean_pose[k].head<3>() - goal).norm(), d_m) << k;
+    }
+  }
+  EXPECT_EQ(PhaseAtDistance(model, 0.0), model.duration_s);
+  EXPECT_EQ(PhaseAtDistance(model, 10.0), 0.0);
+
+  DmpReproducer rep(model);
+  Vec6 x0 = MeanPoseAt(model, tau0);
+  rep.Reset(x0, Vec6::Zero(), tau0);
+  EXPECT_DOUBLE_EQ(rep.state().tau_s, tau0);
+  EXPECT_DOUBLE_EQ(rep.state().s, std::exp(-model.params.alpha * tau0));
+  double farthest_m = 0.0;
+  const double dt = 0.01;
+  for (double t = 0.0; t < model.duration_s - tau0; t += dt) {
+    farthest_m = std::max(farthest_m, (rep.Step(dt, nullptr).x.head<3>() - goal).norm());
+  }
+  for (int i = 0; i < 1000; ++i) rep.Step(dt, nullptr);
+  EXPECT_TRUE(rep.state().finished);
+  EXPECT_LT((rep.state().x.head<3>() - goal).norm(), 0.002);
+  EXPECT_LT(farthest_m, 1.2 * d_m) << "it went back toward the demonstrations' start";
+  // From phase 0 (the whole movement) the same start first heads out toward the start.
+  rep.Reset(x0);
+  farthest_m = 0.0;
+  for (double t = 0.0; t < model.duration_s; t += dt) {
+    farthest_m = std::max(farthest_m, (rep.Step(dt, nullptr).x.head<3>() - goal).norm());
+  }
+  EXPECT_GT(farthest_m, 2.0 * d_m);
+}
+
 TEST(Dmp, RmsToDemoMeanAlignsByPhase) {
   const DmpModel model = LearnDmp(SyntheticDemos(), DmpParams{});
   std::vector<double> tau;

@@ -4,8 +4,11 @@
 // turned by task.turn_deg, the reproduction close to the demonstrations' mean.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "app/commands.hpp"
 #include "scenarios/scenario_io.hpp"
@@ -183,6 +186,47 @@ TEST_F(InterventionTest, ASearchFromBesideThePanelBacksOffBeforeItTurns) {
   EXPECT_LT(start_m, 0.0) << "the arm starts past the face plane";
   EXPECT_GE(m["min_face_clearance_m"].get<double>(), start_m - 1e-3);
   EXPECT_EQ(m["max_contact_impulse_Ns"].get<double>(), 0.0);
+}
+
+// Times of the events of one type in a run's events.jsonl.
+std::vector<double> EventTimes(const std::filesystem::path& run, const std::string& type,
+                               const std::string& phase = "") {
+  std::vector<double> t_s;
+  std::istringstream lines(ReadFile(run / "events.jsonl"));
+  for (std::string line; std::getline(lines, line);) {
+    const Json e = Json::parse(line);
+    if (e["type"] == type && (phase.empty() || e.value("phase", "") == phase)) {
+      t_s.push_back(e["t_s"].get<double>());
+    }
+  }
+  return t_s;
+}
+
+// A push while the jaws close knocks E off the bar: the grasp fails, and the retry re-approaches
+// with the learned movement's end (from where the demonstrations were as far out as the
+// retreat goes) instead of replaying it whole, so it has time to turn the valve.
+TEST_F(InterventionTest, AGraspKnockedOffTheBarIsRetriedWithTheLearnedMovementsEnd) {
+  const std::string base = R"({"camera": {"mode": "model"}, "sim": {"duration_s": 120})";
+  RunWithDemos(base + "}", "calm");
+  const std::vector<double> close_s = EventTimes(dir_ / "calm", "gripper_close");
+  ASSERT_EQ(close_s.size(), 1u);
+  const double push_s = close_s[0] + 0.3;
+  const Json m = RunWithDemos(base + R"(, "perturbations": [{"type": "impulse", "frame": "world",
+      "start_s": )" + std::to_string(push_s) + R"(, "impulse_Ns": [0.0, 40.0, 0.0]}]})",
+                              "pushed");
+  ExpectTurned(m, Scenario{}, /*max_rms_m=*/std::numeric_limits<double>::infinity());
+  const std::vector<double> retreat_s = EventTimes(dir_ / "pushed", "task_phase", "retreat");
+  const std::vector<double> reach_s = EventTimes(dir_ / "pushed", "task_phase", "reach");
+  const std::vector<double> grasp_s = EventTimes(dir_ / "pushed", "task_phase", "grasp");
+  ASSERT_EQ(retreat_s.size(), 1u) << "the first grasp should have failed";
+  ASSERT_EQ(grasp_s.size(), 2u);
+  ASSERT_EQ(reach_s.size(), 2u);
+  // The first approach took the whole learned movement (and the settle before closing); the
+  // re-approach, its end: replaying it whole would take at least as long again.
+  const double first_s = grasp_s[0] - reach_s[0];
+  const double again_s = grasp_s[1] - reach_s[1];
+  std::printf("[ retry ] first approach %.1f s, re-approach %.1f s\n", first_s, again_s);
+  EXPECT_LT(again_s, 0.75 * first_s);
 }
 
 TEST_F(InterventionTest, WithoutACameraTheValveIsNeverFound) {
