@@ -218,8 +218,12 @@ int RunCommand(const RunOptions& options, std::ostream& out) {
   camera_outputs.MeasureWith(&clock);
   std::optional<BagExport> bag;
   if (!options.bag.empty()) bag.emplace(options.bag, scenario, &recorder);
-  // Frames that no video, saved frame or bag keeps need only what vision reads of them.
-  if (camera) camera->RenderOnlyWhatVisionReads(!camera_outputs.active() && !bag);
+  // Frames that no video, saved frame or bag keeps need only what vision reads of them, and
+  // of the handles only the task's valve (navigation reads no other).
+  if (camera && !camera_outputs.active() && !bag) {
+    camera->RenderOnlyWhatVisionReads(true);
+    camera->MeasureOnlyValve(scenario.task.valve_index);
+  }
   RunObserver* observer = bag ? static_cast<RunObserver*>(&*bag) : &recorder;
   const EpisodeSpec episode{
       .mode = passive ? EpisodeSpec::Mode::kPassive : EpisodeSpec::Mode::kReproduce,

@@ -24,6 +24,8 @@ class RenderedPerception final : public Perception {
   /// Render only what vision reads (CameraPipeline::RenderOnlyWhatVisionReads): for runs whose
   /// frames nobody keeps.
   void RenderOnlyWhatVisionReads(bool on) { pipeline_.RenderOnlyWhatVisionReads(on); }
+  /// CameraPipeline::MeasureOnlyValve.
+  void MeasureOnlyValve(std::optional<int> k) { pipeline_.MeasureOnlyValve(k); }
   /// Per-stage vision timing, measured with `clock` (which must outlive this object).
   void MeasureWith(WallClock* clock);
   const VisionTimings& timings() const { return pipeline_.timings(); }

@@ -36,7 +36,8 @@ VisionPipeline::VisionPipeline(const CameraParams& camera, const Eigen::Vector2d
 std::optional<PanelDetection> VisionPipeline::Analyze(const cv::Mat& image,
                                                       const std::optional<Pose3>& prior_X_CP,
                                                       StageTimer* timer,
-                                                      const std::vector<Occluder>& occluders) {
+                                                      const std::vector<Occluder>& occluders,
+                                                      std::optional<int> only_valve) {
   const int channels = image.channels();
   if (image.depth() != CV_8U || (channels != 1 && channels != 3 && channels != 4)) {
     throw std::invalid_argument("VisionPipeline: expected an 8-bit BGR, BGRA or grey image");
@@ -48,7 +49,7 @@ std::optional<PanelDetection> VisionPipeline::Analyze(const cv::Mat& image,
   }
   if (timer) timer->Lap(VisionStage::kNoise);
   std::optional<PanelDetection> d = detector_.Detect(gray_, prior_X_CP, timer);
-  if (d && valves_) valves_->Estimate(gray_, d->X_CP, &d->valve_angle_rad, occluders);
+  if (d && valves_) valves_->Estimate(gray_, d->X_CP, &d->valve_angle_rad, occluders, only_valve);
   if (timer) timer->Lap(VisionStage::kValves);
   return d;
 }
@@ -116,13 +117,13 @@ std::optional<PanelDetection> CameraPipeline::Process(const SceneState& scene,
   if (frame_ready_) noise_.Apply(&frame_);
   occluders_ = ArmOccluders(arm_, camera_, scene.q_arm);
   std::optional<PanelDetection> d =
-      vision_.Analyze(frame_ready_ ? frame_ : bgra_, prior_X_CP, &timer, occluders_);
+      vision_.Analyze(frame_ready_ ? frame_ : bgra_, prior_X_CP, &timer, occluders_, only_valve_);
   if (region && !vision_.detector().diagnostics().tracked) {
     // Tracking failed and the search went on over a frame drawn only in the region: draw all
     // of it and search again, as without regions.
     bgra_ = renderer_.RenderBgra(scene);
     timer.Lap(VisionStage::kRender);
-    d = vision_.Analyze(bgra_, prior_X_CP, &timer, occluders_);
+    d = vision_.Analyze(bgra_, prior_X_CP, &timer, occluders_, only_valve_);
     region.reset();
   }
   ++timings_.frames;

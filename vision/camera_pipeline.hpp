@@ -39,10 +39,12 @@ class VisionPipeline {
   /// Returns the detection, with valve_angle_rad filled for the panel, or nullopt if it is not
   /// seen (detector().diagnostics() says why). `occluders`: the robot's own parts in front of
   /// the camera (ArmOccluders), whose valves are left unknown.
+  /// `only_valve`: measure that valve's angle alone (the others left unknown).
   std::optional<PanelDetection> Analyze(const cv::Mat& image,
                                         const std::optional<Pose3>& prior_X_CP,
                                         StageTimer* timer = nullptr,
-                                        const std::vector<Occluder>& occluders = {});
+                                        const std::vector<Occluder>& occluders = {},
+                                        std::optional<int> only_valve = std::nullopt);
 
   const PanelDetector& detector() const { return detector_; }
   bool measures_valves() const { return valves_.has_value(); }
@@ -84,6 +86,9 @@ class CameraPipeline {
   /// the scene only where vision read it, so leave this off (the default) when frames are
   /// saved, filmed or exported.
   void RenderOnlyWhatVisionReads(bool on) { regions_ = on; }
+  /// Measure only valve k's handle angle (the task's: the loop reads no other), or every
+  /// valve's (nullopt, the default; the saved frames and the bag draw them all).
+  void MeasureOnlyValve(std::optional<int> k) { only_valve_ = k; }
   const VisionTimings& timings() const { return timings_; }
   /// The last frame as the detector saw it (BGR, after noise; converted from the renderer's
   /// buffer on the first call after Process when there is no noise).
@@ -102,6 +107,7 @@ class CameraPipeline {
   cv::Mat frame_;
   bool frame_ready_ = false;  // frame_ holds the last Process's frame
   bool regions_ = false;      // RenderOnlyWhatVisionReads
+  std::optional<int> only_valve_;  // MeasureOnlyValve
   cv::Mat bgra_;              // header over the renderer's buffer (the last frame, no noise)
   ArmParams arm_;             // for ArmOccluders
   CameraParams camera_;       // ... (the mount)

@@ -55,10 +55,10 @@ ValveAngleEstimator::ValveAngleEstimator(const CameraParams& camera, const Panel
 
 void ValveAngleEstimator::Estimate(const cv::Mat& gray, const Pose3& X_CP,
                                    std::vector<std::optional<double>>* angles,
-                                   const std::vector<Occluder>& occluders) {
+                                   const std::vector<Occluder>& occluders, std::optional<int> only) {
   angles->assign(panel_.valves.size(), std::nullopt);
   for (int k = 0; k < static_cast<int>(panel_.valves.size()); ++k) {
-    if (Occluded(X_CP, k, occluders)) continue;
+    if ((only && k != *only) || Occluded(X_CP, k, occluders)) continue;
     (*angles)[static_cast<std::size_t>(k)] = EstimateOne(gray, X_CP, k);
   }
 }

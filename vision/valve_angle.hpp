@@ -38,9 +38,11 @@ class ValveAngleEstimator {
                       const VisionParams& vision);
 
   /// `gray` 8UC1 of the camera's size; fills one entry per panel valve. A valve whose search
-  /// region an occluder in front of it covers (even partly) is unknown.
+  /// region an occluder in front of it covers (even partly) is unknown; with `only`, so is
+  /// every valve but that one (not measured).
   void Estimate(const cv::Mat& gray, const Pose3& X_CP, std::vector<std::optional<double>>* angles,
-                const std::vector<Occluder>& occluders = {});
+                const std::vector<Occluder>& occluders = {},
+                std::optional<int> only = std::nullopt);
 
   /// One valve; nullopt if unknown.
   std::optional<double> EstimateOne(const cv::Mat& gray, const Pose3& X_CP, int k);

@@ -259,6 +259,34 @@ TEST_F(PanelDetectorTest, RenderingOnlyTheTrackedRegionChangesNoDetection) {
   EXPECT_EQ(whole.timings().region_renders, 0);
 }
 
+// Measuring only the task's valve (the loop's setting when no frame is kept) gives that
+// valve's angle exactly as measuring all does, and leaves the others unknown.
+TEST_F(PanelDetectorTest, MeasuringOnlyOneValveGivesItsAngleAsMeasuringAll) {
+  const Scenario& s = *scenario_;
+  Rng rng(23, "panel_detector_one_valve");
+  CameraPipeline all(s), one(s);
+  const int k = 2;
+  one.MeasureOnlyValve(k);
+  int measured = 0;
+  for (int i = 0; i < 16; ++i) {
+    const Pose3 X_WC = RandomCameraPose(s, rng, 0.8, 2.0, 25.0);
+    const SceneState scene = SceneForCamera(s, X_WC, RandomAngles(rng, s.panel.valves.size()));
+    const auto a = all.Process(scene, std::nullopt);
+    const auto b = one.Process(scene, std::nullopt);
+    ASSERT_EQ(a.has_value(), b.has_value()) << "frame " << i;
+    if (!a) continue;
+    ASSERT_EQ(b->valve_angle_rad.size(), s.panel.valves.size());
+    EXPECT_EQ(a->valve_angle_rad[k], b->valve_angle_rad[k]) << "frame " << i;
+    for (std::size_t j = 0; j < s.panel.valves.size(); ++j) {
+      if (static_cast<int>(j) != k) {
+        EXPECT_FALSE(b->valve_angle_rad[j]) << "frame " << i;
+      }
+    }
+    measured += a->valve_angle_rad[k] ? 1 : 0;
+  }
+  EXPECT_GE(measured, 5);  // the others: the handle outside the image, or too few edge pixels
+}
+
 TEST_F(PanelDetectorTest, CovarianceIsConsistentWithTheErrors) {
   // Normalised estimation error squared over the random poses: with a consistent covariance
   // its mean is about 6 (the dimension); far above means overconfident.
