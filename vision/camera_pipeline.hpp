@@ -105,12 +105,12 @@ class CameraPipeline {
   SecondsClock clock_;
   VisionTimings timings_;
   cv::Mat frame_;
-  bool frame_ready_ = false;  // frame_ holds the last Process's frame
-  bool regions_ = false;      // RenderOnlyWhatVisionReads
+  bool frame_ready_ = false;       // frame_ holds the last Process's frame
+  bool regions_ = false;           // RenderOnlyWhatVisionReads
   std::optional<int> only_valve_;  // MeasureOnlyValve
-  cv::Mat bgra_;              // header over the renderer's buffer (the last frame, no noise)
-  ArmParams arm_;             // for ArmOccluders
-  CameraParams camera_;       // ... (the mount)
+  cv::Mat bgra_;                   // header over the renderer's buffer (the last frame, no noise)
+  ArmParams arm_;                  // for ArmOccluders
+  CameraParams camera_;            // ... (the mount)
   std::vector<Occluder> occluders_;
 };
 

@@ -55,7 +55,8 @@ ValveAngleEstimator::ValveAngleEstimator(const CameraParams& camera, const Panel
 
 void ValveAngleEstimator::Estimate(const cv::Mat& gray, const Pose3& X_CP,
                                    std::vector<std::optional<double>>* angles,
-                                   const std::vector<Occluder>& occluders, std::optional<int> only) {
+                                   const std::vector<Occluder>& occluders,
+                                   std::optional<int> only) {
   angles->assign(panel_.valves.size(), std::nullopt);
   for (int k = 0; k < static_cast<int>(panel_.valves.size()); ++k) {
     if ((only && k != *only) || Occluded(X_CP, k, occluders)) continue;

@@ -211,9 +211,10 @@ TEST_F(InterventionTest, AGraspKnockedOffTheBarIsRetriedWithTheLearnedMovementsE
   const std::vector<double> close_s = EventTimes(dir_ / "calm", "gripper_close");
   ASSERT_EQ(close_s.size(), 1u);
   const double push_s = close_s[0] + 0.3;
-  const Json m = RunWithDemos(base + R"(, "perturbations": [{"type": "impulse", "frame": "world",
-      "start_s": )" + std::to_string(push_s) + R"(, "impulse_Ns": [0.0, 40.0, 0.0]}]})",
-                              "pushed");
+  const std::string push = R"(, "perturbations": [{"type": "impulse", "frame": "world",
+      "impulse_Ns": [0.0, 40.0, 0.0], "start_s": )" +
+                           std::to_string(push_s) + "}]}";
+  const Json m = RunWithDemos(base + push, "pushed");
   ExpectTurned(m, Scenario{}, /*max_rms_m=*/std::numeric_limits<double>::infinity());
   const std::vector<double> retreat_s = EventTimes(dir_ / "pushed", "task_phase", "retreat");
   const std::vector<double> reach_s = EventTimes(dir_ / "pushed", "task_phase", "reach");
