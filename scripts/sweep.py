@@ -155,23 +155,27 @@ def write_atomic(path, text):
 def prepare(args):
     """Loads and validates the sweep, plans it; returns (episodes, job lines, pending indices)."""
     sweep = load_sweep(args.sweep)
-    skipped = sweep_runner.validate(sweep, list(episodes(sweep)), args.binary,
-                                    getattr(args, "jobs", None) or os.cpu_count() or 1)
-    report_skipped(skipped, sweep)
+    skipped = validate_and_report(sweep, args.binary,
+                                  getattr(args, "jobs", None) or os.cpu_count() or 1)
     eps, lines = plan(sweep, args.out, args.binary, resume=args.resume, skipped=skipped)
-    pending = [i for i, ep in enumerate(eps) if ep["episode"] not in skipped and
-               not (args.resume and sweep_runner.finished(args.out, ep["episode"]))]
+    runnable = [i for i, ep in enumerate(eps) if ep["episode"] not in skipped]
+    pending = [i for i in runnable
+               if not (args.resume and sweep_runner.finished(args.out, eps[i]["episode"]))]
     if args.resume:
-        print(f"sweep: --resume: {len(eps) - len(pending)} of {len(eps)} episodes already have "
-              "a result", file=sys.stderr)
+        print(f"sweep: --resume: {len(runnable) - len(pending)} of {len(runnable)} episodes "
+              "already have a result", file=sys.stderr)
     return eps, lines, pending
 
 
-def report_skipped(skipped, sweep):
+def validate_and_report(sweep, binary, jobs):
+    """sweep_runner.validate over the sweep's episodes; says how many it skips, returns them."""
+    eps = list(episodes(sweep))
+    skipped = sweep_runner.validate(sweep, eps, binary, jobs)
     if skipped:
-        print(f"sweep: {len(skipped)} of {len(list(episodes(sweep)))} episodes start with the "
-              "robot touching the panel (\"starts_in_contact\": \"skip\"): recorded as not "
-              "run, not counted in the success rates", file=sys.stderr)
+        print(f"sweep: {len(skipped)} of {len(eps)} episodes start with the robot touching the "
+              "panel (\"starts_in_contact\": \"skip\"): recorded as not run, not counted in "
+              "the success rates", file=sys.stderr)
+    return skipped
 
 
 def run(args):
@@ -274,8 +278,7 @@ def main(argv):
     try:
         if args.command == "plan":
             sweep = load_sweep(args.sweep)
-            skipped = sweep_runner.validate(sweep, list(episodes(sweep)), args.binary, args.jobs)
-            report_skipped(skipped, sweep)
+            skipped = validate_and_report(sweep, args.binary, args.jobs)
             eps, _ = plan(sweep, args.out, args.binary, resume=args.resume, skipped=skipped)
             print(f"sweep: {len(eps) - len(skipped)} episodes in "
                   f"{os.path.join(args.out, 'jobs.txt')}", file=sys.stderr)

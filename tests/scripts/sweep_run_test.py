@@ -198,6 +198,11 @@ class SweepRunTest(unittest.TestCase):
         status = subprocess.run([sys.executable, SWEEP, "status", out], capture_output=True,
                                 text=True, timeout=60)
         self.assertIn("1/1 episodes finished", status.stdout)
+        # --resume counts and runs the runnable episodes only.
+        r = self.sweep("run", self.write(doc), "-o", out, "--jobs", "2", "--progress", "none",
+                       "--resume")
+        self.assertIn("1 of 1 episodes already have a result", r.stderr)
+        self.assertIn("0 episodes to run", r.stderr)
         # A bad value is still an error with "skip": only a start in contact is skipped.
         doc["set"]["vehicle/mass_kg"] = -1
         r = self.sweep("run", self.write(doc), "-o", os.path.join(self.dir, "bad"), check=False)
