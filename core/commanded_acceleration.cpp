@@ -4,9 +4,8 @@
 
 namespace valvesim {
 
-CommandedAcceleration::CommandedAcceleration(const VehicleParams& vehicle, const ArmParams& arm,
-                                             const NavigationParams& nav)
-    : vehicle_(vehicle), highpass_s_(nav.model_aided_highpass_s) {
+CommandedAcceleration::CommandedAcceleration(const VehicleParams& vehicle, const ArmParams& arm)
+    : vehicle_(vehicle) {
   mass_kg_ = vehicle.mass_kg + vehicle.added_mass_kg.x();
   for (const JointParams* j : arm.joints()) mass_kg_ += j->link_mass_kg;
   double lag_sum_s = 0.0;
@@ -21,9 +20,7 @@ Vec3 CommandedAcceleration::Step(double dt_s, const Vec3& f_cmd_B_N, const Mat3&
   f_thrust_B_N_ += (f_cmd_B_N - f_thrust_B_N_) * LagFactor(dt_s, thrust_lag_s_);
   Vec6 nu_B = Vec6::Zero();
   nu_B.head<3>() = R_WB.transpose() * v_WB_W;
-  const Vec3 f_W = R_WB * (f_thrust_B_N_ + DampingWrench_B(vehicle_, nu_B).head<3>());
-  f_slow_W_N_ += (f_W - f_slow_W_N_) * LagFactor(dt_s, highpass_s_);
-  return (f_W - f_slow_W_N_) / mass_kg_;
+  return R_WB * (f_thrust_B_N_ + DampingWrench_B(vehicle_, nu_B).head<3>()) / mass_kg_;
 }
 
 }  // namespace valvesim

@@ -7,26 +7,20 @@
 //   f_B      the commanded force (the velocity controller's X, Y, Z), through the thrusters'
 //            first-order lag (their mean time constant), plus the hull's damping at the
 //            estimated velocity (translation only, water assumed still);
-//   f_W      = R_WB f_B;
-//   a_WB_W   = (f_W - slow(f_W)) / m, slow() a first-order low-pass of time constant
-//            model_aided_highpass_s, m the inertial mass in translation (mass_kg +
-//            added_mass_kg + the arm links' masses; core/vehicle_model.hpp).
-// Taking out the slow part makes the model a high-pass one: a force held for longer than the
-// time constant is taken to balance a load the model does not know (a current on the hull, a
-// trim or net buoyancy, the arm's weight moment), which is what a vehicle that keeps station
-// under it does. What the model still misses (the arm's reaction, a push) is process noise, and
-// a push too large for it is caught by the DVL gate's re-acquisition (core/navigation_model.hpp).
+//   a_WB_W   = R_WB f_B / m, m the inertial mass in translation (mass_kg + added_mass_kg + the
+//            arm links' masses; core/vehicle_model.hpp).
+// The loads the model does not know (a current on the hull, net buoyancy or a trim, what a
+// vehicle keeping station under them holds with a steady thrust) are the filter's disturbance
+// state, estimated online (EkfSlam; core/navigation_model.hpp).
 #include "core/arm_model.hpp"
 #include "core/frames.hpp"
-#include "core/navigation_model.hpp"
 #include "core/vehicle_model.hpp"
 
 namespace valvesim {
 
 class CommandedAcceleration {
  public:
-  CommandedAcceleration(const VehicleParams& vehicle, const ArmParams& arm,
-                        const NavigationParams& nav);
+  CommandedAcceleration(const VehicleParams& vehicle, const ArmParams& arm);
 
   /// Advances over dt_s with the commanded force f_cmd_B_N held (B axes, N) and returns the
   /// known acceleration in W for the coming interval. R_WB: the vehicle's orientation (IMU);
@@ -39,9 +33,7 @@ class CommandedAcceleration {
   VehicleParams vehicle_;
   double mass_kg_ = 0.0;
   double thrust_lag_s_ = 0.0;
-  double highpass_s_ = 0.0;
   Vec3 f_thrust_B_N_ = Vec3::Zero();  // the commanded force after the thrusters' lag
-  Vec3 f_slow_W_N_ = Vec3::Zero();    // the low-passed modelled force
 };
 
 }  // namespace valvesim

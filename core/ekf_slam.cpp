@@ -53,8 +53,10 @@ EkfSlam::EkfSlam(const NavigationParams& nav, const SensorParams& sensors, const
   depth_var_ = std::max(Square(sensors.depth.noise_m), kMinVariance);
   imu_var_ =
       nav.model_imu_orientation_noise ? Square(DegToRad(sensors.imu.orientation_noise_deg)) : 0.0;
+  disturbance_ = nav.model_aided;
   gate_detection_ = ChiSquareQuantile(nav.detection_gate_probability, kLandmarkStateDim);
   gate_dvl_ = ChiSquareQuantile(nav.dvl_gate_probability, 3);
+  gate_maneuver_ = ChiSquareQuantile(nav.maneuver_gate_probability, 3);
   gate_depth_ = ChiSquareQuantile(nav.depth_gate_probability, 1);
   landmark_offset_.fill(-1);
 }
@@ -65,9 +67,16 @@ void EkfSlam::CheckInitialized(const char* what) const {
 
 void EkfSlam::Initialize(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W, const Mat6& cov) {
   t_s_ = t_s;
-  x_.resize(kVehicleStateDim);
-  x_ << p_WB_W, v_WB_W;
-  P_ = cov;
+  last_dvl_t_s_ = t_s;
+  const int n = vehicle_state_dim();
+  x_.setZero(n);
+  x_.segment<3>(0) = p_WB_W;
+  x_.segment<3>(3) = v_WB_W;
+  P_.setZero(n, n);
+  P_.topLeftCorner<kVehicleStateDim, kVehicleStateDim>() = cov;
+  if (disturbance_) {
+    P_.block<3, 3>(6, 6) = Square(nav_.initial_disturbance_std_m_s2) * Mat3::Identity();
+  }
   landmark_offset_.fill(-1);
   last_d2_ = 0.0;
   dvl_rejections_ = depth_rejections_ = detection_rejections_ = RejectionRun{};
@@ -86,6 +95,11 @@ void EkfSlam::Predict(double t_s, const Vec3& a_WB_W) {
   const double dt = t_s - t_s_;
   if (!(dt >= 0.0)) Fail("EkfSlam::Predict: time went backwards");
   if (dt == 0.0) return;
+  if (disturbance_) {
+    PredictWithDisturbance(dt, a_WB_W);
+    t_s_ = t_s;
+    return;
+  }
   x_.segment<3>(0) += dt * x_.segment<3>(3) + 0.5 * dt * dt * a_WB_W;
   x_.segment<3>(3) += dt * a_WB_W;
   // P <- F P F^T + Q with F = [I, dt I; 0, I] on the vehicle block, landmarks static: first the
@@ -99,6 +113,32 @@ void EkfSlam::Predict(double t_s, const Vec3& a_WB_W) {
   P_.block<3, 3>(3, 0) += (q * dt * dt / 2.0) * I;
   P_.block<3, 3>(3, 3) += (q * dt) * I;
   t_s_ = t_s;
+}
+
+void EkfSlam::PredictWithDisturbance(double dt, const Vec3& a_WB_W) {
+  const Vec3 a = a_WB_W + x_.segment<3>(6);  // d is held over the interval
+  x_.segment<3>(0) += dt * x_.segment<3>(3) + 0.5 * dt * dt * a;
+  x_.segment<3>(3) += dt * a;
+  // F P F^T, rows then columns as in Predict (each block row reads only rows below it).
+  const double h = 0.5 * dt * dt;
+  P_.topRows<3>() += dt * P_.middleRows<3>(3) + h * P_.middleRows<3>(6);
+  P_.middleRows<3>(3) += dt * P_.middleRows<3>(6);
+  P_.leftCols<3>() += dt * P_.middleCols<3>(3) + h * P_.middleCols<3>(6);
+  P_.middleCols<3>(3) += dt * P_.middleCols<3>(6);
+  // Q: white acceleration (psd q) on v, and the random walk of d (psd qd) integrated twice.
+  const double q = nav_.process_accel_psd_m2_s3();
+  const double qd = nav_.disturbance_psd_m2_s5;
+  const double dt2 = dt * dt, dt3 = dt2 * dt;
+  const Mat3 I = Mat3::Identity();
+  P_.block<3, 3>(0, 0) += (q * dt3 / 3.0 + qd * dt3 * dt2 / 20.0) * I;
+  P_.block<3, 3>(0, 3) += (q * dt2 / 2.0 + qd * dt2 * dt2 / 8.0) * I;
+  P_.block<3, 3>(3, 0) += (q * dt2 / 2.0 + qd * dt2 * dt2 / 8.0) * I;
+  P_.block<3, 3>(3, 3) += (q * dt + qd * dt3 / 3.0) * I;
+  P_.block<3, 3>(0, 6) += (qd * dt3 / 6.0) * I;
+  P_.block<3, 3>(6, 0) += (qd * dt3 / 6.0) * I;
+  P_.block<3, 3>(3, 6) += (qd * dt2 / 2.0) * I;
+  P_.block<3, 3>(6, 3) += (qd * dt2 / 2.0) * I;
+  P_.block<3, 3>(6, 6) += (qd * dt) * I;
 }
 
 template <int M>
@@ -146,6 +186,8 @@ UpdateResult EkfSlam::UpdateDvl(const Vec3& v_WB_B, const Mat3& R_WB) {
   // The IMU rotation error dphi enters as R_WB^T [v_W]x dphi.
   const Mat3 Sv = R_WB.transpose() * Skew(v_W);
   const Mat3 R = dvl_var_ * Mat3::Identity() + imu_var_ * Sv * Sv.transpose();
+  if (disturbance_) AdaptToManeuver(y, R, R_WB);
+  last_dvl_t_s_ = t_s_;
   const UpdateResult result = Update<3>(y, H, R, gate_dvl_);
   if (result != UpdateResult::kRejected) {
     dvl_rejections_.count = 0;
@@ -163,6 +205,22 @@ UpdateResult EkfSlam::UpdateDvl(const Vec3& v_WB_B, const Mat3& R_WB) {
   P_.block<3, 3>(3, 3) += uu;
   return Update<3>(y, H, R, gate_dvl_) == UpdateResult::kAccepted ? UpdateResult::kReacquired
                                                                   : UpdateResult::kRejected;
+}
+
+void EkfSlam::AdaptToManeuver(const Vec3& y, const Mat3& R, const Mat3& R_WB) {
+  const Mat3 R_BW = R_WB.transpose();
+  const Mat3 S = R_BW * P_.block<3, 3>(3, 3) * R_WB + R;
+  const Eigen::LLT<Mat3> llt(S);
+  if (llt.info() != Eigen::Success || y.dot(llt.solve(y)) <= gate_maneuver_) return;
+  // A load the model does not know has acted since the last DVL sample (a push): as if an
+  // unknown acceleration a = u / T had been there all along T, P += J J^T with
+  // J = (T^2/2 a, T a, a) on (p, v, d) - the disturbance takes it up at once, where the small
+  // process noise of model aiding would have it lag.
+  const double T = std::max(t_s_ - last_dvl_t_s_, 1e-3);
+  const Vec3 a = R_WB * y / T;
+  Eigen::Matrix<double, 9, 1> J;
+  J << 0.5 * T * T * a, T * a, a;
+  P_.topLeftCorner<9, 9>() += J * J.transpose();
 }
 
 bool EkfSlam::ShouldReacquire(RejectionRun* run, int reacquire_after) {

@@ -4,7 +4,9 @@
 // first time it is detected (never before). Orientation and angular rate are not estimated:
 // they come from the IMU and enter the filter as known inputs (with their noise, optionally).
 //
-// State (W axes, SI):  x = [p_WB_W (3), v_WB_W (3), landmark_0 (4), landmark_1 (4), ...]
+// State (W axes, SI):  x = [p_WB_W (3), v_WB_W (3), (d_WB_W (3)), landmark_0 (4), ...]
+//   d_WB_W only with model aiding (NavigationParams::model_aided): the acceleration of the loads
+//   the vehicle model does not know, a random walk added to the known acceleration input;
 //   a landmark is (p_WP_W (3), heading_rad (1)): the panel centre and the heading of z_P (the
 //   panel is vertical, so one angle fixes R_WP; see PanelRotation).
 // Measurements:
@@ -36,7 +38,9 @@ namespace valvesim {
 inline constexpr int kVehicleStateDim = 6;   // p_WB_W, v_WB_W
 inline constexpr int kLandmarkStateDim = 4;  // p_WP_W, heading of z_P
 inline constexpr int kMaxLandmarks = 4;
-inline constexpr int kMaxStateDim = kVehicleStateDim + kMaxLandmarks * kLandmarkStateDim;
+inline constexpr int kDisturbanceStateDim = 3;  // d_W, with model aiding
+inline constexpr int kMaxStateDim =
+    kVehicleStateDim + kDisturbanceStateDim + kMaxLandmarks * kLandmarkStateDim;
 
 using StateVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxStateDim, 1>;
 using StateMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
@@ -76,7 +80,8 @@ class EkfSlam {
   bool initialized() const { return initialized_; }
 
   /// Propagates to t_s >= time_s() with the constant-velocity model plus a known acceleration
-  /// input a_WB_W (held over the interval; zero when unknown). Aborts if t_s < time_s().
+  /// input a_WB_W (held over the interval; zero when unknown) and, with model aiding, the
+  /// estimated disturbance d_WB_W. Aborts if t_s < time_s().
   void Predict(double t_s, const Vec3& a_WB_W = Vec3::Zero());
 
   /// Updates at the current time. R_WB: the IMU orientation of the same instant.
@@ -101,6 +106,14 @@ class EkfSlam {
   Vec3 v_WB_W() const { return x_.segment<3>(3); }
   Mat3 cov_p_WB() const { return P_.block<3, 3>(0, 0); }
   Mat3 cov_v_WB() const { return P_.block<3, 3>(3, 3); }
+  /// The vehicle's part of the state: 6 (p, v), or 9 with the disturbance (model aiding);
+  /// landmarks follow it.
+  int vehicle_state_dim() const {
+    return kVehicleStateDim + (disturbance_ ? kDisturbanceStateDim : 0);
+  }
+  /// The estimated disturbance acceleration (zero without model aiding), and its covariance.
+  Vec3 d_WB_W() const { return disturbance_ ? Vec3(x_.segment<3>(6)) : Vec3::Zero(); }
+  Mat3 cov_d_WB() const { return disturbance_ ? Mat3(P_.block<3, 3>(6, 6)) : Mat3::Zero(); }
   bool has_landmark(int landmark_id) const;
   /// Offset of the landmark in the state, or -1.
   int landmark_offset(int landmark_id) const;
@@ -134,6 +147,11 @@ class EkfSlam {
   // after growing the state; ReinitializeLandmark in place).
   void SetLandmarkFromMeasurement(const PanelMeasurement& m, const Mat3& R_WB, int n);
   PanelMeasurement Measure(const PanelDetection& detection, const Mat3& R_WB) const;
+  // Predict's model with the disturbance state: F = [I dt I dt^2/2 I; 0 I dt I; 0 0 I].
+  void PredictWithDisturbance(double dt, const Vec3& a_WB_W);
+  // Model aiding: a DVL innovation y (B axes, noise R) beyond the maneuver gate inflates the
+  // covariance of (p, v, d) for an unknown acceleration since the last DVL sample.
+  void AdaptToManeuver(const Vec3& y, const Mat3& R, const Mat3& R_WB);
   void CheckInitialized(const char* what) const;
 
   NavigationParams nav_;
@@ -144,7 +162,10 @@ class EkfSlam {
   double gate_detection_ = 0.0;
   double gate_dvl_ = 0.0;
   double gate_depth_ = 0.0;
+  double gate_maneuver_ = 0.0;
+  double last_dvl_t_s_ = 0.0;  // of the last DVL update, for AdaptToManeuver
   bool initialized_ = false;
+  bool disturbance_ = false;  // d_WB_W in the state (model aiding)
   double t_s_ = 0.0;
   double last_d2_ = 0.0;
   StateVector x_;

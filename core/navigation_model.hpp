@@ -11,12 +11,24 @@ struct NavigationParams {
   // per W axis: over dt, Q = psd * [dt^3/3, dt^2/2; dt^2/2, dt]. Without model aiding only.
   double accel_psd_m2_s3 = 0.01;
   // Model-aided prediction (core/commanded_acceleration.hpp): the filter predicts with the
-  // acceleration the commanded thrust and the damping give the vehicle, less their slow part
-  // (model_aided_highpass_s: a force held that long balances a load the model does not know, a
-  // current or a trim), so only what the model misses is process noise, of this smaller PSD.
+  // acceleration the commanded thrust and the damping give the vehicle model, plus a disturbance
+  // acceleration d_WB_W that is part of the state: the loads the model does not know (a current
+  // on the hull, net buoyancy, a trim), estimated online as a random walk of PSD
+  // disturbance_psd_m2_s5 from a prior of initial_disturbance_std_m_s2 per axis. What the model
+  // misses faster than that (the arm's reaction) is white process noise of
+  // model_aided_accel_psd_m2_s3; a push is caught by the DVL gate's re-acquisition.
   bool model_aided = false;
   double model_aided_accel_psd_m2_s3 = 1e-5;
-  double model_aided_highpass_s = 5.0;
+  double disturbance_psd_m2_s5 = 1e-6;
+  double initial_disturbance_std_m_s2 = 0.05;
+  // A DVL innovation beyond this chi-square quantile (3 dof) is a maneuver the model did not
+  // foresee (a push): the disturbance's covariance takes the acceleration it implies
+  // (EkfSlam::AdaptToManeuver), so the estimate follows the push rather than lag it.
+  double maneuver_gate_probability = 0.999;
+  // The attitude filter (core/attitude_filter.hpp) on the IMU's orientation samples: time
+  // constant of the complementary filter that takes the orientation's low frequencies and the
+  // integrated rate's high ones, s (0: the samples used raw).
+  double attitude_time_constant_s = 0.0;
   // The initial fix (Sensors::InitialFix): position and velocity std per axis.
   double initial_position_std_m = 0.01;
   double initial_velocity_std_m_s = 0.02;
@@ -64,18 +76,33 @@ struct NavigationParams {
               .min = 0.0,
               .exclusive_min = true});
     a->Visit("model_aided", &model_aided,
-             {.doc = "predict with the acceleration of the commanded thrust and the damping "
-                     "(its slow part taken out) instead of a constant velocity"});
+             {.doc = "predict with the acceleration of the commanded thrust and the damping, "
+                     "plus an estimated disturbance, instead of a constant velocity"});
     a->Visit("model_aided_accel_psd_m2_s3", &model_aided_accel_psd_m2_s3,
              {.doc = "model-aided: white-acceleration PSD of what the model misses, per axis, "
                      "m^2/s^3",
               .min = 0.0,
               .exclusive_min = true});
-    a->Visit("model_aided_highpass_s", &model_aided_highpass_s,
-             {.doc = "model-aided: time constant of the slow part of the modelled force taken "
-                     "out (held forces balance unknown loads), s",
+    a->Visit("disturbance_psd_m2_s5", &disturbance_psd_m2_s5,
+             {.doc = "model-aided: random-walk PSD of the disturbance acceleration the filter "
+                     "estimates (unknown loads), per axis, m^2/s^5",
+              .min = 0.0});
+    a->Visit("initial_disturbance_std_m_s2", &initial_disturbance_std_m_s2,
+             {.doc = "model-aided: prior std of the disturbance acceleration per axis, m/s^2",
               .min = 0.0,
               .exclusive_min = true});
+    a->Visit("maneuver_gate_probability", &maneuver_gate_probability,
+             {.doc = "model-aided: chi-square quantile (3 dof) of a DVL innovation beyond which "
+                     "the disturbance covariance takes the acceleration it implies",
+              .min = 0.0,
+              .max = 1.0,
+              .exclusive_min = true,
+              .exclusive_max = true});
+    a->Visit("attitude_time_constant_s", &attitude_time_constant_s,
+             {.doc = "complementary filter on the IMU orientation (integrated rate at high "
+                     "frequencies), time constant, s (0: raw samples)",
+              .min = 0.0,
+              .max = 100.0});
     a->Visit("initial_position_std_m", &initial_position_std_m,
              {.doc = "initial fix: position std per axis, m", .min = 0.0, .exclusive_min = true});
     a->Visit("initial_velocity_std_m_s", &initial_velocity_std_m_s,

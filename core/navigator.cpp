@@ -149,8 +149,9 @@ Navigator::Navigator(const Scenario& s)
       rejected_sightings_(std::max(1, s.navigation.landmark_reinit_after_rejections),
                           ekf_.detection_gate()),
       reinitialize_(s.navigation.landmark_reinit_after_rejections > 0),
+      attitude_(s.navigation.attitude_time_constant_s),
       model_aided_(s.navigation.model_aided),
-      commanded_(s.vehicle, s.arm, s.navigation) {}
+      commanded_(s.vehicle, s.arm) {}
 
 void Navigator::OnCommand(double dt_s, const Vec3& f_cmd_B_N) {
   if (!model_aided_ || !imu_ || !ekf_.initialized()) return;
@@ -163,7 +164,10 @@ void Navigator::Start(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W) {
 
 SensorUpdateResult Navigator::OnSensors(const SensorReadings& r) {
   if (!ekf_.initialized()) Fail("Navigator::OnSensors before Start");
-  if (r.imu) imu_ = *r.imu;
+  if (r.imu) {
+    imu_raw_ = *r.imu;
+    imu_ = attitude_.Update(*r.imu);
+  }
   SensorUpdateResult result;
   if (r.depth) {
     ekf_.Predict(std::max(ekf_.time_s(), r.depth->t_s), a_WB_W_);
@@ -171,7 +175,7 @@ SensorUpdateResult Navigator::OnSensors(const SensorReadings& r) {
   }
   if (r.dvl && imu_) {
     ekf_.Predict(std::max(ekf_.time_s(), r.dvl->t_s), a_WB_W_);
-    result.dvl = ekf_.UpdateDvl(r.dvl->v_WB_B, imu_->R_WB);
+    result.dvl = ekf_.UpdateDvl(r.dvl->v_WB_B, imu_raw_->R_WB);
   }
   if (r.imu) ekf_.Predict(std::max(ekf_.time_s(), r.imu->t_s), a_WB_W_);
   return result;
@@ -181,7 +185,7 @@ CameraTickResult Navigator::OnCamera(double t_s, const PanelDetection* detection
   if (!ekf_.initialized()) Fail("Navigator::OnCamera before Start");
   ekf_.Predict(std::max(ekf_.time_s(), t_s), a_WB_W_);
   CameraTickResult result;
-  if (detection && imu_) result.update = UpdatePanel(*detection, imu_->R_WB);
+  if (detection && imu_) result.update = UpdatePanel(*detection, imu_raw_->R_WB);
   const bool accepted =
       result.update == UpdateResult::kAccepted || result.update == UpdateResult::kInitialized ||
       result.update == UpdateResult::kReacquired || result.update == UpdateResult::kReinitialized;

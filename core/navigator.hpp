@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/attitude_filter.hpp"
 #include "core/commanded_acceleration.hpp"
 #include "core/ekf_slam.hpp"
 
@@ -157,7 +158,9 @@ class Navigator {
   std::optional<ValveEstimate> valve(int k) const;
   NavigationEstimate estimate() const;
   const EkfSlam& ekf() const { return ekf_; }
-  /// Latest IMU sample (orientation used directly by the filter and the controllers).
+  /// Latest IMU sample, its orientation the attitude filter's (navigation.attitude_time_constant_s;
+  /// the raw sample when 0): what the controllers use. The filter's own DVL and detection
+  /// updates take the raw sample, whose white noise their covariances model.
   const std::optional<ImuSample>& imu() const { return imu_; }
   const ValveAngleTracker& valve_angles() const { return valve_angles_; }
   const DetectionTracker& detection_tracker() const { return tracker_; }
@@ -174,7 +177,9 @@ class Navigator {
   LandmarkConsensus first_sightings_;
   LandmarkConsensus rejected_sightings_;
   bool reinitialize_ = true;
-  std::optional<ImuSample> imu_;
+  AttitudeFilter attitude_;
+  std::optional<ImuSample> imu_;      // with the attitude filter's orientation
+  std::optional<ImuSample> imu_raw_;  // as the IMU gave it, for the filter's updates
   Vec3 a_WB_W_ = Vec3::Zero();
   bool model_aided_ = false;
   CommandedAcceleration commanded_;

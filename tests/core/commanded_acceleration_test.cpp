@@ -1,5 +1,6 @@
 // The known acceleration of model-aided navigation: the commanded force through the thrusters'
-// lag, plus damping, less its slow part, over the inertial mass.
+// lag, plus damping, over the inertial mass (the loads it does not know are the filter's
+// disturbance state: ekf_slam_test.cpp).
 #include "core/commanded_acceleration.hpp"
 
 #include <gtest/gtest.h>
@@ -15,7 +16,7 @@ constexpr double kDt = 0.001;
 
 struct Rig {
   Scenario s;
-  CommandedAcceleration model{s.vehicle, s.arm, s.navigation};
+  CommandedAcceleration model{s.vehicle, s.arm};
 
   // Holds f_B for t_s with the vehicle at rest at orientation R_WB; returns the last output.
   Vec3 Hold(const Vec3& f_B, double t_s, const Mat3& R_WB = Mat3::Identity(),
@@ -34,25 +35,22 @@ TEST(CommandedAcceleration, InertialMassIsHullAddedMassAndArmLinks) {
                    r.s.vehicle.mass_kg + r.s.vehicle.added_mass_kg.x() + links_kg);
 }
 
-TEST(CommandedAcceleration, AForceStepActsThroughTheThrusterLagThenFadesWithTheHighPass) {
+TEST(CommandedAcceleration, AForceStepActsThroughTheThrusterLagAndIsThenHeld) {
   Rig r;
   const double F = 20.0, m = r.model.mass_kg();
   const double tau = r.s.vehicle.thrusters.front().time_constant_s;
-  const double T = r.s.navigation.model_aided_highpass_s;
-  // One lag constant in: about (1 - 1/e) of the force, barely touched by the slow part.
+  // One lag constant in: (1 - 1/e) of the force (the thrusters' time constants are equal).
   const Vec3 a_tau = r.Hold(Vec3(F, 0, 0), tau);
-  EXPECT_NEAR(a_tau.x(), F / m * (1.0 - std::exp(-1.0)), 0.05 * F / m);
+  EXPECT_NEAR(a_tau.x(), F / m * (1.0 - std::exp(-1.0)), 1e-3 * F / m);
   EXPECT_NEAR(a_tau.y(), 0.0, 1e-12);
   EXPECT_NEAR(a_tau.z(), 0.0, 1e-12);
-  // One high-pass constant in: a first-order high-pass of the (lagged) step, ~ e^-1 of it.
-  const Vec3 a_T = r.Hold(Vec3(F, 0, 0), T - tau);
-  EXPECT_NEAR(a_T.x(), F / m * std::exp(-1.0), 0.05 * F / m);
-  // A force held much longer balances a load the model does not know: no acceleration.
-  const Vec3 a_held = r.Hold(Vec3(F, 0, 0), 20.0 * T);
-  EXPECT_LT(std::abs(a_held.x()), 1e-6 * F / m);
-  // Its release is a step the other way.
+  // Held (the vehicle at rest: no damping), the whole force: a load that balances it is the
+  // filter's to estimate, not the model's to assume.
+  const Vec3 a_held = r.Hold(Vec3(F, 0, 0), 20.0 * tau);
+  EXPECT_NEAR(a_held.x(), F / m, 1e-6 * F / m);
+  // Its release is a lagged step back to zero.
   const Vec3 a_released = r.Hold(Vec3::Zero(), 3.0 * tau);
-  EXPECT_LT(a_released.x(), -0.8 * F / m);
+  EXPECT_NEAR(a_released.x(), F / m * std::exp(-3.0), 1e-3 * F / m);
 }
 
 TEST(CommandedAcceleration, TheForceIsRotatedIntoW) {

@@ -284,7 +284,6 @@ TEST(EkfSlam, CovarianceStaysSymmetricPositiveDefiniteUnderHarshUpdates) {
   // definiteness.
   f.sensors.dvl.velocity_noise_m_s = 1e-5;
   f.sensors.depth.noise_m = 1e-5;
-  f.nav.model_aided = false;
   f.nav.accel_psd_m2_s3 = 1e-9;
   EkfSlam ekf(f.nav, f.sensors, f.X_BC);
   const Mat6 P0 = Mat6::Identity() * 1e2;

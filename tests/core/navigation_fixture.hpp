@@ -26,8 +26,18 @@ inline MatX NumericJacobian(const std::function<VecX(const VecX&)>& f, const Vec
   return J;
 }
 
-struct Fixture {
+// The filter's layout, Jacobians and noise maps are checked on the constant-velocity model with
+// the IMU's samples used raw (x = [p, v, landmarks]); the model-aided disturbance state and the
+// attitude filter have tests of their own.
+inline NavigationParams ConstantVelocityNavigation() {
   NavigationParams nav;
+  nav.model_aided = false;
+  nav.attitude_time_constant_s = 0.0;
+  return nav;
+}
+
+struct Fixture {
+  NavigationParams nav = ConstantVelocityNavigation();
   SensorParams sensors;
   Pose3 X_BC = CameraParams{}.X_BC();
   Mat3 R_WB = RotationFromRpy(0.05, -0.03, 0.4);

@@ -177,8 +177,8 @@ TEST(Navigator, ValveEstimateExistsOnlyAfterTheFirstDetectionAndSurvivesOcclusio
 }
 
 // Model-aided prediction: the commanded force moves the predicted velocity by the vehicle
-// model's acceleration; without model aiding (the default) the prediction keeps a constant
-// velocity whatever is commanded.
+// model's acceleration (the disturbance estimate starts at zero); without model aiding the
+// prediction keeps a constant velocity whatever is commanded.
 TEST(Navigator, ModelAidedPredictionFollowsTheCommandedForce) {
   for (const bool aided : {false, true}) {
     Scenario s;
@@ -189,7 +189,7 @@ TEST(Navigator, ModelAidedPredictionFollowsTheCommandedForce) {
     SensorReadings r;
     r.imu = ImuSample{};  // level, facing north
     nav.OnSensors(r);
-    CommandedAcceleration model(s.vehicle, s.arm, s.navigation);
+    CommandedAcceleration model(s.vehicle, s.arm);
     double v_expected = 0.0;
     const double dt = 0.001;
     for (int i = 1; i <= 500; ++i) {

@@ -69,18 +69,34 @@ TEST_F(InterventionTest, NominalWithTheDetectionModelTurnsTheValve) {
   EXPECT_GT(m["detection_rate"].get<double>(), 0.9);
 }
 
-// Model-aided navigation (navigation.model_aided, off by default): the filter predicts with the
-// commanded force, so the vehicle keeps station on a smoother velocity and the approach axis,
-// which the 4-DoF arm takes from where the vehicle is, wanders less while the jaws close.
+// Model-aided navigation with the attitude filter (opt-in: navigation.model_aided,
+// navigation.attitude_time_constant_s; docs/architecture.md, Navigation): the filter predicts with
+// the commanded force and estimates the loads it does not know, so the vehicle keeps station on a
+// smoother velocity and E, whose approach the 4-DoF arm takes from where the vehicle is, moves
+// less while the jaws close.
 TEST_F(InterventionTest, ModelAidedNavigationTurnsTheValve) {
   const Json m = RunWithDemos(
       R"({"camera": {"mode": "model"}, "sim": {"duration_s": 60},
-          "navigation": {"model_aided": true}})",
+          "navigation": {"model_aided": true, "attitude_time_constant_s": 1.0}})",
       "model_aided");
   EXPECT_EQ(exit_code_, 0);
   ExpectTurned(m, Scenario{});
-  EXPECT_LT(m["nav_position_rms_m"].get<double>(), 0.05);
-  EXPECT_GT(m["detection_rate"].get<double>(), 0.8);
+  EXPECT_LT(m["nav_position_rms_m"].get<double>(), 0.03);
+  EXPECT_GT(m["detection_rate"].get<double>(), 0.9);
+}
+
+// The paper's two pushes with model aiding, which its vehicle model does not foresee: the DVL
+// innovation crosses the maneuver gate and the estimate follows each push
+// (EkfSlam::AdaptToManeuver; ekf_disturbance_test has the filter alone).
+TEST_F(InterventionTest, ThePapersTwoPushesAreOvercomeWithModelAidedNavigation) {
+  const Json m = RunWithDemos(R"({"camera": {"mode": "model"}, "sim": {"duration_s": 60},
+    "navigation": {"model_aided": true, "attitude_time_constant_s": 1.0},
+    "perturbations": [
+      {"type": "force", "start_s": 10.0, "duration_s": 2.0, "force_N": [0.0, 50.0, 0.0]},
+      {"type": "force", "start_s": 19.0, "duration_s": 1.5, "force_N": [-40.0, 0.0, 0.0]}]})",
+                              "perturbed_model_aided");
+  ExpectTurned(m, Scenario{}, /*max_rms_m=*/0.06);
+  EXPECT_GT(m["vehicle_excursion_m"].get<double>(), 0.02);
 }
 
 TEST_F(InterventionTest, ThePapersTwoPushesAreOvercome) {

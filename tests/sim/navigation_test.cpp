@@ -74,11 +74,18 @@ struct KinematicTruth {
     p += dt * v + 0.5 * dt * dt * a;
     v += dt * a;
   }
+  static Mat3 Orientation(double t) {
+    return RotationFromRpy(0.02 * std::sin(0.5 * t), 0.03 * std::sin(0.4 * t), Yaw(t));
+  }
   VehicleState State(double t) const {
     VehicleState s;
-    s.X_WB =
-        MakePose(RotationFromRpy(0.02 * std::sin(0.5 * t), 0.03 * std::sin(0.4 * t), Yaw(t)), p);
+    s.X_WB = MakePose(Orientation(t), p);
     s.v_WB_W = v;
+    // The angular velocity that goes with the orientation (the IMU's gyro reads it; the
+    // attitude filter integrates it): the rotation over a short central interval, in W.
+    constexpr double h = 1e-5;
+    const Eigen::AngleAxisd turn(Mat3(Orientation(t + h) * Orientation(t - h).transpose()));
+    s.w_WB_W = turn.angle() / (2.0 * h) * turn.axis();
     return s;
   }
 };
