@@ -13,16 +13,10 @@ Eigen::Quaterniond QuaternionOf(const Vec3& rotation_vector) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation_vector / angle));
 }
 
-// The rotation vector of a rotation (Log on SO(3)), angle in [0, pi].
+// The rotation vector of a rotation (Log on SO(3)); Eigen's angle of a quaternion is in [0, pi].
 Vec3 RotationVectorOf(const Eigen::Quaterniond& q) {
   const Eigen::AngleAxisd aa(q);
-  double angle = aa.angle();
-  Vec3 axis = aa.axis();
-  if (angle > kPi) {
-    angle = 2.0 * kPi - angle;
-    axis = -axis;
-  }
-  return angle * axis;
+  return aa.angle() * aa.axis();
 }
 
 }  // namespace
