@@ -77,6 +77,7 @@ OJson SummaryToJson(const RunSummary& s) {
   j["valve_turned_deg"] = Optional(s.valve_turned_deg);
   j["rms_to_demo_mean_m"] = Optional(s.rms_to_demo_mean_m);
   j["nav_position_rms_m"] = Optional(s.nav_position_rms_m);
+  j["nav_model_fault_s"] = Optional(s.nav_model_fault_s);
   j["detection_rate"] = Optional(s.detection_rate);
   j["ik_fallbacks"] = Optional(s.ik_fallbacks);
   j["max_contact_impulse_Ns"] = Optional(s.max_contact_impulse_Ns);

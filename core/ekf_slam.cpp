@@ -58,6 +58,10 @@ EkfSlam::EkfSlam(const NavigationParams& nav, const SensorParams& sensors, const
   gate_dvl_ = ChiSquareQuantile(nav.dvl_gate_probability, 3);
   gate_maneuver_ = ChiSquareQuantile(nav.maneuver_gate_probability, 3);
   gate_depth_ = ChiSquareQuantile(nav.depth_gate_probability, 1);
+  if (disturbance_ && nav.model_check_window > 0) {
+    gate_model_ = ChiSquareQuantile(nav.model_check_probability, 3 * nav.model_check_window);
+    model_d2_.assign(static_cast<std::size_t>(nav.model_check_window), 0.0);
+  }
   landmark_offset_.fill(-1);
 }
 
@@ -79,6 +83,10 @@ void EkfSlam::Initialize(double t_s, const Vec3& p_WB_W, const Vec3& v_WB_W, con
   }
   landmark_offset_.fill(-1);
   last_d2_ = 0.0;
+  model_trusted_ = true;
+  model_d2_count_ = 0;
+  model_check_paused_ = false;
+  model_fault_.reset();
   dvl_rejections_ = depth_rejections_ = detection_rejections_ = RejectionRun{};
   initialized_ = true;
 }
@@ -95,18 +103,20 @@ void EkfSlam::Predict(double t_s, const Vec3& a_WB_W) {
   const double dt = t_s - t_s_;
   if (!(dt >= 0.0)) Fail("EkfSlam::Predict: time went backwards");
   if (dt == 0.0) return;
-  if (disturbance_) {
+  if (model_trusted()) {
     PredictWithDisturbance(dt, a_WB_W);
     t_s_ = t_s;
     return;
   }
-  x_.segment<3>(0) += dt * x_.segment<3>(3) + 0.5 * dt * dt * a_WB_W;
-  x_.segment<3>(3) += dt * a_WB_W;
+  // Without model aiding, or after the model lost the filter's trust (its input ignored).
+  const Vec3 a = disturbance_ ? Vec3::Zero() : a_WB_W;
+  x_.segment<3>(0) += dt * x_.segment<3>(3) + 0.5 * dt * dt * a;
+  x_.segment<3>(3) += dt * a;
   // P <- F P F^T + Q with F = [I, dt I; 0, I] on the vehicle block, landmarks static: first the
   // rows (F P), then the columns ((F P) F^T). Disjoint blocks: no aliasing, no temporaries.
   P_.topRows<3>() += dt * P_.middleRows<3>(3);
   P_.leftCols<3>() += dt * P_.middleCols<3>(3);
-  const double q = nav_.process_accel_psd_m2_s3();
+  const double q = nav_.accel_psd_m2_s3;
   const Mat3 I = Mat3::Identity();
   P_.block<3, 3>(0, 0) += (q * dt * dt * dt / 3.0) * I;
   P_.block<3, 3>(0, 3) += (q * dt * dt / 2.0) * I;
@@ -186,9 +196,10 @@ UpdateResult EkfSlam::UpdateDvl(const Vec3& v_WB_B, const Mat3& R_WB) {
   // The IMU rotation error dphi enters as R_WB^T [v_W]x dphi.
   const Mat3 Sv = R_WB.transpose() * Skew(v_W);
   const Mat3 R = dvl_var_ * Mat3::Identity() + imu_var_ * Sv * Sv.transpose();
-  if (disturbance_) AdaptToManeuver(y, R, R_WB);
+  if (model_trusted()) AdaptToManeuver(y, R, R_WB);
   last_dvl_t_s_ = t_s_;
   const UpdateResult result = Update<3>(y, H, R, gate_dvl_);
+  if (model_trusted() && !model_d2_.empty() && !model_check_paused_) CheckModel();
   if (result != UpdateResult::kRejected) {
     dvl_rejections_.count = 0;
     return result;
@@ -207,20 +218,48 @@ UpdateResult EkfSlam::UpdateDvl(const Vec3& v_WB_B, const Mat3& R_WB) {
                                                                   : UpdateResult::kRejected;
 }
 
+void EkfSlam::PauseModelCheck(bool paused) {
+  if (model_check_paused_ && !paused) model_d2_count_ = 0;
+  model_check_paused_ = paused;
+}
+
+void EkfSlam::CheckModel() {
+  const int window = static_cast<int>(model_d2_.size());
+  // A failed factorisation is an infinite distance: the window's sum then crosses the gate.
+  model_d2_[static_cast<std::size_t>(model_d2_count_ % window)] = last_d2_;
+  ++model_d2_count_;
+  if (model_d2_count_ < window) return;
+  double sum = 0.0;  // summed afresh (25 terms): no running sum's rounding to carry along
+  for (const double d2 : model_d2_) sum += d2;
+  if (!(sum > gate_model_)) return;
+  model_trusted_ = false;
+  model_fault_ = ModelCheck{t_s_, sum, gate_model_, window};
+  // d_WB_W is known to be zero from now on: neither the prediction nor an update moves it.
+  x_.segment<3>(6).setZero();
+  P_.middleRows<3>(6).setZero();
+  P_.middleCols<3>(6).setZero();
+}
+
 void EkfSlam::AdaptToManeuver(const Vec3& y, const Mat3& R, const Mat3& R_WB) {
   const Mat3 R_BW = R_WB.transpose();
   const Mat3 S = R_BW * P_.block<3, 3>(3, 3) * R_WB + R;
   const Eigen::LLT<Mat3> llt(S);
   if (llt.info() != Eigen::Success || y.dot(llt.solve(y)) <= gate_maneuver_) return;
-  // A load the model does not know has acted since the last DVL sample (a push): as if an
-  // unknown acceleration a = u / T had been there all along T, P += J J^T with
-  // J = (T^2/2 a, T a, a) on (p, v, d) - the disturbance takes it up at once, where the small
-  // process noise of model aiding would have it lag.
+  // A load the model does not know has acted since the last DVL sample. Either a blow, over
+  // by now (the velocity jumped by u at about mid-interval: J_v = (T/2 u, u, 0)), or one that
+  // goes on (a push, a current setting in: an acceleration a = u / T all along T, that the
+  // disturbance takes up at once rather than lag it with model aiding's small process noise:
+  // J_a = (T^2/2 a, T a, a)). P += J_v J_v^T + J_a J_a^T on (p, v, d): this sample's update
+  // splits u between the two, and the next ones, on which the two part, tell which it was. (With
+  // J_a alone, d would take all of a blow, certain of it, and the next sample would find the
+  // velocity running off the other way.)
   const double T = std::max(t_s_ - last_dvl_t_s_, 1e-3);
-  const Vec3 a = R_WB * y / T;
-  Eigen::Matrix<double, 9, 1> J;
-  J << 0.5 * T * T * a, T * a, a;
-  P_.topLeftCorner<9, 9>() += J * J.transpose();
+  const Vec3 u = R_WB * y;
+  const Vec3 a = u / T;
+  Eigen::Matrix<double, 9, 1> J_v, J_a;
+  J_v << 0.5 * T * u, u, Vec3::Zero();
+  J_a << 0.5 * T * T * a, T * a, a;
+  P_.topLeftCorner<9, 9>() += J_v * J_v.transpose() + J_a * J_a.transpose();
 }
 
 bool EkfSlam::ShouldReacquire(RejectionRun* run, int reacquire_after) {

@@ -111,6 +111,21 @@ class EkfSlam {
   int vehicle_state_dim() const {
     return kVehicleStateDim + (disturbance_ ? kDisturbanceStateDim : 0);
   }
+  /// Model aiding: whether the prediction still uses the known acceleration and the disturbance
+  /// (NavigationParams::model_check_window). Once the DVL innovations have shown the model wrong
+  /// it is false for good: the filter predicts with a constant velocity, d_WB_W = 0.
+  bool model_trusted() const { return disturbance_ && model_trusted_; }
+  /// The check that ended the trust: the window's summed squared distances and their gate.
+  struct ModelCheck {
+    double t_s = 0.0;
+    double sum_d2 = 0.0;
+    double gate = 0.0;
+    int window = 0;
+  };
+  const std::optional<ModelCheck>& model_fault() const { return model_fault_; }
+  /// While paused the DVL innovations are not checked against the model; the check starts
+  /// afresh (an empty window) when it resumes.
+  void PauseModelCheck(bool paused);
   /// The estimated disturbance acceleration (zero without model aiding), and its covariance.
   Vec3 d_WB_W() const { return disturbance_ ? Vec3(x_.segment<3>(6)) : Vec3::Zero(); }
   Mat3 cov_d_WB() const { return disturbance_ ? Mat3(P_.block<3, 3>(6, 6)) : Mat3::Zero(); }
@@ -152,6 +167,9 @@ class EkfSlam {
   // Model aiding: a DVL innovation y (B axes, noise R) beyond the maneuver gate inflates the
   // covariance of (p, v, d) for an unknown acceleration since the last DVL sample.
   void AdaptToManeuver(const Vec3& y, const Mat3& R, const Mat3& R_WB);
+  // Model aiding: adds the last DVL distance to the consistency window; past its gate, ends the
+  // trust in the model (d and its correlations zeroed, constant-velocity prediction from now).
+  void CheckModel();
   void CheckInitialized(const char* what) const;
 
   NavigationParams nav_;
@@ -165,7 +183,13 @@ class EkfSlam {
   double gate_maneuver_ = 0.0;
   double last_dvl_t_s_ = 0.0;  // of the last DVL update, for AdaptToManeuver
   bool initialized_ = false;
-  bool disturbance_ = false;  // d_WB_W in the state (model aiding)
+  bool disturbance_ = false;   // d_WB_W in the state (model aiding)
+  bool model_trusted_ = true;  // ... and used in the prediction (CheckModel)
+  double gate_model_ = 0.0;
+  std::vector<double> model_d2_;  // the last model_check_window DVL distances, a ring
+  int model_d2_count_ = 0;        // DVL distances in the window since it was last emptied
+  bool model_check_paused_ = false;
+  std::optional<ModelCheck> model_fault_;
   double t_s_ = 0.0;
   double last_d2_ = 0.0;
   StateVector x_;

@@ -25,6 +25,16 @@ struct NavigationParams {
   // foresee (a push): the disturbance's covariance takes the acceleration it implies
   // (EkfSlam::AdaptToManeuver), so the estimate follows the push rather than lag it.
   double maneuver_gate_probability = 0.999;
+  // Model aiding trusts the thrusters to do what they are told. The filter checks that trust on
+  // its DVL innovations: when the sum of their squared Mahalanobis distances over the last
+  // model_check_window samples exceeds the model_check_probability quantile of chi-square with
+  // 3 x model_check_window dof (a consistent filter's innovations are white with the covariance
+  // it predicts), the model is wrong in a way the disturbance state cannot follow (a dead or
+  // weak thruster the controller is not told of) and the filter falls back to the
+  // constant-velocity model, accel_psd_m2_s3, for the rest of the run (EkfSlam::model_trusted).
+  // 0: never.
+  int model_check_window = 25;
+  double model_check_probability = 0.99999;
   // The attitude filter (core/attitude_filter.hpp) on the IMU's orientation samples: time
   // constant of the complementary filter that takes the orientation's low frequencies and the
   // integrated rate's high ones, s (0: the samples used raw).
@@ -94,6 +104,20 @@ struct NavigationParams {
     a->Visit("maneuver_gate_probability", &maneuver_gate_probability,
              {.doc = "model-aided: chi-square quantile (3 dof) of a DVL innovation beyond which "
                      "the disturbance covariance takes the acceleration it implies",
+              .min = 0.0,
+              .max = 1.0,
+              .exclusive_min = true,
+              .exclusive_max = true});
+    a->Visit("model_check_window", &model_check_window,
+             {.doc = "model-aided: DVL samples over which the innovations' consistency is checked; "
+                     "past its gate the filter falls back to the constant-velocity model (0: "
+                     "never)",
+              .min = 0,
+              .max = 1000});
+    a->Visit("model_check_probability", &model_check_probability,
+             {.doc = "model-aided: chi-square quantile (3 x model_check_window dof) of the "
+                     "window's summed squared innovation distances beyond which the model is "
+                     "not trusted",
               .min = 0.0,
               .max = 1.0,
               .exclusive_min = true,

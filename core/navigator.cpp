@@ -153,8 +153,13 @@ Navigator::Navigator(const Scenario& s)
       model_aided_(s.navigation.model_aided),
       commanded_(s.vehicle, s.arm) {}
 
-void Navigator::OnCommand(double dt_s, const Vec3& f_cmd_B_N) {
+void Navigator::OnCommand(double dt_s, const Vec3& f_cmd_B_N, bool held) {
   if (!model_aided_ || !imu_ || !ekf_.initialized()) return;
+  ekf_.PauseModelCheck(held);
+  if (!ekf_.model_trusted()) {
+    a_WB_W_.setZero();
+    return;
+  }
   a_WB_W_ = commanded_.Step(dt_s, f_cmd_B_N, imu_->R_WB, ekf_.v_WB_W());
 }
 
@@ -175,7 +180,9 @@ SensorUpdateResult Navigator::OnSensors(const SensorReadings& r) {
   }
   if (r.dvl && imu_) {
     ekf_.Predict(std::max(ekf_.time_s(), r.dvl->t_s), a_WB_W_);
+    const bool trusted = ekf_.model_trusted();
     result.dvl = ekf_.UpdateDvl(r.dvl->v_WB_B, imu_raw_->R_WB);
+    result.model_fault = trusted && !ekf_.model_trusted();
   }
   if (r.imu) ekf_.Predict(std::max(ekf_.time_s(), r.imu->t_s), a_WB_W_);
   return result;

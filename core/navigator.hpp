@@ -117,6 +117,7 @@ struct NavigationEstimate {
 struct SensorUpdateResult {
   UpdateResult dvl = UpdateResult::kSkipped;
   UpdateResult depth = UpdateResult::kSkipped;
+  bool model_fault = false;  // this DVL sample ended the trust in model aiding (EkfSlam)
 };
 
 struct CameraTickResult {
@@ -141,8 +142,10 @@ class Navigator {
   /// Model-aided navigation (navigation.model_aided; core/commanded_acceleration.hpp): the
   /// commanded body force f_cmd_B_N, held over the dt_s the next predictions cover, sets their
   /// known acceleration until the next call. Call it every physics step, before OnSensors; without
-  /// model aiding, or before Start and the first IMU sample, it does nothing.
-  void OnCommand(double dt_s, const Vec3& f_cmd_B_N);
+  /// model aiding, or before Start and the first IMU sample, it does nothing. held: the vehicle
+  /// is tied to something its model does not know (the jaws hold a valve): the filter's check
+  /// of the model (EkfSlam::model_trusted) waits until it is free again.
+  void OnCommand(double dt_s, const Vec3& f_cmd_B_N, bool held = false);
   /// Fresh samples of one step: keeps the IMU sample, predicts to each sample's time stamp and
   /// updates from depth and DVL (the DVL needs an IMU orientation first). Aborts before Start.
   SensorUpdateResult OnSensors(const SensorReadings& readings);

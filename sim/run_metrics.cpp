@@ -40,6 +40,7 @@ void RunMetrics::Observe(const StepRecord& record, const World& world, bool row_
   summary_.physics_steps = record.step;
   summary_.sim_time_s = record.t_s;
   summary_.max_contact_impulse_Ns = world.contact_stats().max_impulse_Ns;
+  if (record.nav_model_fault) summary_.nav_model_fault_s = record.t_s;
   const int k = scenario_.task.valve_index;
   const bool grasped = world.gripper().phase == GripperPhase::kGrasped;
   if (grasped && !was_grasped_) valve_angle_at_grasp_rad_ = world.valve_angle_rad(k);

@@ -21,6 +21,9 @@ struct RunSummary {
   std::optional<double> valve_turned_deg;
   std::optional<double> rms_to_demo_mean_m;
   std::optional<double> nav_position_rms_m;
+  // Model-aided navigation: when the filter stopped trusting the model (its DVL innovations
+  // inconsistent with it) and fell back to constant velocity, s; empty if it never did.
+  std::optional<double> nav_model_fault_s;
   std::optional<double> detection_rate;
   std::optional<std::int64_t> ik_fallbacks;
   std::optional<double> max_contact_impulse_Ns;

@@ -175,10 +175,26 @@ void Simulation::CameraStage() {
 
 // 3. navigation: the EKF's updates on the samples and the frame -> the estimate.
 void Simulation::NavigationStage() {
-  // Model-aided prediction: the force commanded at the last control tick acted over the step
-  // just simulated, [t_n-1, t_n], which the predictions to t_n cover.
-  navigator_.OnCommand(scenario_.sim.physics_dt_s, record_.wrench_B.head<3>());
-  navigator_.OnSensors(record_.readings);
+  // Model-aided prediction: the force commanded at the last control tick, as far as the
+  // saturating thrusters let the allocation give it, acted over the step just simulated,
+  // [t_n-1, t_n], which the predictions to t_n cover. While the jaws hold a valve the vehicle
+  // is tied to the panel, which the free vehicle's model does not know.
+  navigator_.OnCommand(scenario_.sim.physics_dt_s,
+                       record_.allocation_scale * record_.wrench_B.head<3>(),
+                       record_.gripper == GripperState::kGrasped);
+  record_.nav_model_fault = navigator_.OnSensors(record_.readings).model_fault;
+  if (record_.nav_model_fault) {
+    const EkfSlam::ModelCheck& c = *navigator_.ekf().model_fault();
+    Emit({record_.t_s,
+          "navigation_model_fault",
+          {{"window", static_cast<std::int64_t>(c.window)},
+           {"sum_mahalanobis_sq", c.sum_d2},
+           {"gate", c.gate},
+           {"message",
+            std::string("the DVL innovations are inconsistent with model-aided prediction (a "
+                        "thruster not doing what it is told?): constant-velocity prediction from "
+                        "now on")}}});
+  }
   const bool sampled =
       record_.readings.imu || record_.readings.dvl || record_.readings.depth || record_.camera;
   if (record_.camera) {
@@ -279,7 +295,7 @@ void Simulation::ControlStage() {
   BodyVelocity nu_meas;
   nu_meas << record_.X_WB_est.linear().transpose() * record_.v_WB_W_est, record_.yaw_rate_est_rad_s;
   record_.wrench_B = velocity_controller_.Update(cmd->nu_B, nu_meas, control_dt_s_);
-  world_.RequestBodyWrench(record_.wrench_B);
+  record_.allocation_scale = world_.RequestBodyWrench(record_.wrench_B).scale;
 }
 
 // 6. metrics: RunMetrics on the record and the true state; the row; the end of the run.

@@ -51,6 +51,8 @@ struct StepRecord {
   std::optional<ValveEstimate> valve;             // the target valve from the panel landmark
   std::optional<CameraTickResult> camera_update;  // the filter's verdict on this step's frame
   bool detected = false;  // the latest frame gave a detection the filter took
+  // This step's DVL sample ended the filter's trust in model aiding (EkfSlam::model_trusted).
+  bool nav_model_fault = false;
 
   // kTask: the intervention's command of the latest control tick; null before the first one
   // and in a passive episode. Points into the Intervention, which outlives the record.
@@ -59,6 +61,8 @@ struct StepRecord {
 
   // kControl: the body wrench the velocity PID asked for on the latest control tick.
   Wrench4 wrench_B;  // (X, Y, Z [N], N [N m])
+  // ... and the factor the allocation scaled it by for the saturating thrusters (1: none).
+  double allocation_scale = 1.0;
 
   // kMetrics: set on the step the run ends.
   std::optional<RunVerdict> verdict;

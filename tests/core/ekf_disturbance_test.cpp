@@ -161,6 +161,7 @@ TEST(EkfDisturbance, AnUnknownConstantLoadIsEstimatedFromTheDvlAndDepth) {
 double VelocityErrorRmsUnderAPush(double maneuver_gate_probability) {
   NavigationParams nav = ModelAided();
   nav.maneuver_gate_probability = maneuver_gate_probability;
+  nav.model_check_window = 0;  // the lagging filter would fall back (ekf_model_check_test)
   DvlRun run(nav, 9);
   double sum2 = 0.0;
   int n = 0;
