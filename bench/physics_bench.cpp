@@ -1,7 +1,7 @@
 // Cost of one physics step (perturbations + hydrodynamics + Bullet step with the vehicle, the
 // 4-link arm, the panel and its 4 valves, contacts bookkeeping), in several situations.
-// Prints the time per step at sim.solver_iterations 30 (the default) and 10, with the iterations
-// the warm-started solver ran on average.
+// Prints the time per step with Gauss-Seidel at sim.solver_iterations 30 and 10, the direct
+// solver and "hybrid" (the default), with the iterations the warm-started solver ran on average.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -13,9 +13,10 @@
 namespace valvesim {
 namespace {
 
-// iterations 0: the direct solver; otherwise Gauss-Seidel with that many iterations at most.
+// iterations 0: the direct solver; -1: "hybrid" (the default: 30 Gauss-Seidel iterations at
+// most, direct while the jaws hold a valve); otherwise Gauss-Seidel with that many at most.
 void SetSolver(Scenario* s, std::int64_t iterations) {
-  s->sim.solver = iterations == 0 ? "direct" : "gauss_seidel";
+  s->sim.solver = iterations == 0 ? "direct" : iterations < 0 ? "hybrid" : "gauss_seidel";
   if (iterations > 0) s->sim.solver_iterations = static_cast<int>(iterations);
 }
 
@@ -96,10 +97,11 @@ void BM_StepInContact(benchmark::State& state, std::int64_t iterations) {
   state.counters["pairs_in_contact"] = w.contact_stats().pairs_in_contact;
 }
 
-#define VALVESIM_SOLVER_CASES(bm)                               \
-  BENCHMARK_CAPTURE(bm, 30, 30)->Unit(benchmark::kMicrosecond); \
-  BENCHMARK_CAPTURE(bm, 10, 10)->Unit(benchmark::kMicrosecond); \
-  BENCHMARK_CAPTURE(bm, direct, 0)->Unit(benchmark::kMicrosecond)
+#define VALVESIM_SOLVER_CASES(bm)                                  \
+  BENCHMARK_CAPTURE(bm, 30, 30)->Unit(benchmark::kMicrosecond);    \
+  BENCHMARK_CAPTURE(bm, 10, 10)->Unit(benchmark::kMicrosecond);    \
+  BENCHMARK_CAPTURE(bm, direct, 0)->Unit(benchmark::kMicrosecond); \
+  BENCHMARK_CAPTURE(bm, hybrid, -1)->Unit(benchmark::kMicrosecond)
 
 VALVESIM_SOLVER_CASES(BM_StepHovering);
 VALVESIM_SOLVER_CASES(BM_StepArmMoving);

@@ -40,8 +40,10 @@ struct SimParams {
   // Bullet's constraint solver (joint servos, valve friction and end stops, the grasp, contacts):
   // "gauss_seidel" iterates, each joint row starting from its impulse of the step before,
   // solver_iterations times at most; "direct" solves each step's rows exactly (Dantzig's pivoting
-  // on the boxed LCP; Gauss-Seidel if that fails): 1.5x faster grasped, 1.3x in contact.
-  std::string solver = "gauss_seidel";
+  // on the boxed LCP; Gauss-Seidel if that fails): 1.5x faster grasped, 1.3x in contact;
+  // "hybrid" is "gauss_seidel" but "direct" while the jaws hold a valve, the closed chain
+  // (vehicle - arm - valve - panel) on which Gauss-Seidel does not converge in its iterations.
+  std::string solver = "hybrid";
   int solver_iterations = 30;
 
   template <class A>
@@ -56,9 +58,10 @@ struct SimParams {
         "log_rate_hz", &log_rate_hz,
         {.doc = "trajectory.csv row rate, Hz", .min = 0.0, .max = 1000.0, .exclusive_min = true});
     a->Visit("solver", &solver,
-             {.doc = "constraint solver: gauss_seidel (iterative, warm-started) or direct "
-                     "(exact per step)",
-              .one_of = {"gauss_seidel", "direct"}});
+             {.doc = "constraint solver: gauss_seidel (iterative, warm-started), direct "
+                     "(exact per step), or hybrid (gauss_seidel, direct while the jaws hold a "
+                     "valve)",
+              .one_of = {"hybrid", "gauss_seidel", "direct"}});
     a->Visit("solver_iterations", &solver_iterations,
              {.doc = "gauss_seidel iterations per physics step at most (joint servos, grasp, "
                      "contacts), and the direct solver's when its pivoting fails",

@@ -30,7 +30,8 @@ PERCEPTIONS = (("rendered", ["--set", "camera/mode=render"]),
                ("model", ["--set", "camera/mode=model"]),
                ("physics", ["--mode", "passive", "--set", "camera/mode=off"]))
 SCENARIOS = ("nominal", "perturbed")
-# physics_bench's situations with contact rows, at the default 30 iterations.
+# physics_bench's situations with contact rows: the default solver (hybrid), Gauss-Seidel at 30
+# iterations, direct.
 CONTACT_CASES = ("GraspedTurning", "InContact")
 SWEEP = os.path.join(ROOT, "sweeps", "push_strength.json")
 
@@ -74,6 +75,8 @@ def round_figures(build, out):
         f[f"{case}_ratio"] = f[f"{case}_step_s"] / f["bullet_step_s"]
         f[f"{case}_direct_step_s"] = floor(build, "physics_bench", f"BM_Step{case}/direct$")
         f[f"{case}_direct_ratio"] = f[f"{case}_direct_step_s"] / f["bullet_step_s"]
+        f[f"{case}_hybrid_step_s"] = floor(build, "physics_bench", f"BM_Step{case}/hybrid$")
+        f[f"{case}_hybrid_ratio"] = f[f"{case}_hybrid_step_s"] / f["bullet_step_s"]
     for scenario in SCENARIOS:
         for perception, args in PERCEPTIONS:
             key = f"{scenario}/{perception}"
@@ -136,9 +139,11 @@ def report(rounds, sweeps):
                   f"| {med(rounds, k + '/ratio_physics'):.2f} | {loop} | {render} "
                   f"| {rounds[0][k + '/outcome']} |")
     for case in CONTACT_CASES:
-        print(f"\nphysics_bench {case} (gauss_seidel, 30 iterations): "
-              f"{1e6 * med(rounds, case + '_step_s'):.1f} us per step, "
-              f"{med(rounds, case + '_ratio'):.2f} x Bullet floor; sim.solver direct: "
+        print(f"\nphysics_bench {case} (sim.solver hybrid, the default): "
+              f"{1e6 * med(rounds, case + '_hybrid_step_s'):.1f} us per step, "
+              f"{med(rounds, case + '_hybrid_ratio'):.2f} x Bullet floor; gauss_seidel, 30 "
+              f"iterations: {1e6 * med(rounds, case + '_step_s'):.1f} us, "
+              f"{med(rounds, case + '_ratio'):.2f} x; direct: "
               f"{1e6 * med(rounds, case + '_direct_step_s'):.1f} us, "
               f"{med(rounds, case + '_direct_ratio'):.2f} x", end="")
     print()

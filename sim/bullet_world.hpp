@@ -63,16 +63,24 @@ struct BulletWorld {
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   DirectSolver* direct = nullptr;
-  WarmStartedSolver* gauss_seidel = nullptr;
+  WarmStartedSolver* gauss_seidel = nullptr;  // "gauss_seidel" and "hybrid"
+  bool hybrid = false;
   std::unique_ptr<btMultiBodyConstraintSolver> solver;
   btMultiBodyDynamicsWorld world;
 
   explicit BulletWorld(const SimParams& sim)
-      : solver(MakeSolver(sim.solver)),
+      : hybrid(sim.solver == "hybrid"),
+        solver(MakeSolver(sim.solver)),
         world(&dispatcher, &broadphase, solver.get(), &collision_config) {
     world.setGravity(btVector3(0, 0, 0));
     world.getSolverInfo().m_numIterations = sim.solver_iterations;
     world.getSolverInfo().m_leastSquaresResidualThreshold = kSolverResidualThreshold;
+  }
+
+  /// The gripper holds a valve (true) or lets go: with "hybrid", the rows of the closed chain
+  /// vehicle - arm - valve - panel are solved directly while it holds.
+  void SetClosedChain(bool closed) {
+    if (hybrid) gauss_seidel->set_direct(closed);
   }
 
  private:

@@ -33,7 +33,7 @@ void MultiBodyRowSolver::AddImpulse(btMultiBodySolverConstraint* r, btScalar imp
   }
 }
 
-bool DirectSolver::Gather() {
+bool MultiBodyRowSolver::Gather() {
   // Rigid bodies and rolling friction have rows this assembly does not cover.
   if (m_tmpSolverContactConstraintPool.size() > 0 ||
       m_tmpSolverNonContactConstraintPool.size() > 0 ||
@@ -64,8 +64,8 @@ bool DirectSolver::Gather() {
   return true;
 }
 
-double DirectSolver::Coupling(const btMultiBodySolverConstraint& i,
-                              const btMultiBodySolverConstraint& j) const {
+double MultiBodyRowSolver::Coupling(const btMultiBodySolverConstraint& i,
+                                    const btMultiBodySolverConstraint& j) const {
   // J_i M^-1 J_j^T: row i's Jacobian on each body times row j's unit-impulse velocity change there.
   const auto side = [&](const btMultiBody* mb_i, int jac_i, const btMultiBody* mb_j, int jac_j) {
     if (mb_i == nullptr || mb_i != mb_j) return 0.0;
@@ -78,7 +78,7 @@ double DirectSolver::Coupling(const btMultiBodySolverConstraint& i,
          side(i.m_multiBodyB, i.m_jacBindex, j.m_multiBodyB, j.m_jacBindex);
 }
 
-bool DirectSolver::Solve() {
+bool MultiBodyRowSolver::Solve() {
   const int n = static_cast<int>(rows_.size());
   if (n == 0) return true;
   const auto un = static_cast<std::size_t>(n);
@@ -115,20 +115,25 @@ bool DirectSolver::Solve() {
   return true;
 }
 
-void DirectSolver::Apply() {
+void MultiBodyRowSolver::Apply() {
   for (std::size_t i = 0; i < rows_.size(); ++i)
     AddImpulse(rows_[i], x_[i] - rows_[i]->m_appliedImpulse);
+}
+
+bool MultiBodyRowSolver::SolveDirect() {
+  if (Gather() && Solve()) {
+    Apply();
+    return true;
+  }
+  ++fallbacks_;
+  return false;
 }
 
 btScalar DirectSolver::solveGroupCacheFriendlyIterations(
     btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds, int num_manifolds,
     btTypedConstraint** constraints, int num_constraints, const btContactSolverInfo& info,
     btIDebugDraw* debug_drawer) {
-  if (Gather() && Solve()) {
-    Apply();
-    return 0;
-  }
-  ++fallbacks_;
+  if (SolveDirect()) return 0;
   return btMultiBodyConstraintSolver::solveGroupCacheFriendlyIterations(
       bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info,
       debug_drawer);
@@ -175,6 +180,16 @@ btScalar WarmStartedSolver::solveSingleIteration(int iteration, btCollisionObjec
   return btMultiBodyConstraintSolver::solveSingleIteration(iteration, bodies, num_bodies, manifolds,
                                                            num_manifolds, constraints,
                                                            num_constraints, info, debug_drawer);
+}
+
+btScalar WarmStartedSolver::solveGroupCacheFriendlyIterations(
+    btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds, int num_manifolds,
+    btTypedConstraint** constraints, int num_constraints, const btContactSolverInfo& info,
+    btIDebugDraw* debug_drawer) {
+  if (direct_ && SolveDirect()) return 0;
+  return btMultiBodyConstraintSolver::solveGroupCacheFriendlyIterations(
+      bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info,
+      debug_drawer);
 }
 
 btScalar WarmStartedSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bodies,

@@ -38,26 +38,22 @@
 
 namespace valvesim {
 
-/// What both solvers share: putting an impulse on a row outside Bullet's iterations.
+/// What the solvers share: putting an impulse on a row outside Bullet's iterations, and the
+/// direct solve of a step's rows.
 class MultiBodyRowSolver : public btMultiBodyConstraintSolver {
+ public:
+  /// Steps solved by Gauss-Seidel because the direct solve was wanted but failed or did not apply.
+  int fallbacks() const { return fallbacks_; }
+
  protected:
   /// Adds `impulse` to row r's applied impulse as Bullet's iterations do: into the solver's
   /// velocity increments and the bodies' pending ones (Bullet 3.24 updates the bodies during the
   /// iterations, DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS).
   void AddImpulse(btMultiBodySolverConstraint* r, btScalar impulse);
-};
-
-class DirectSolver final : public MultiBodyRowSolver {
- public:
-  /// Steps solved by Gauss-Seidel because the direct solve failed or did not apply.
-  int fallbacks() const { return fallbacks_; }
-
- protected:
-  btScalar solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int num_bodies,
-                                             btPersistentManifold** manifolds, int num_manifolds,
-                                             btTypedConstraint** constraints, int num_constraints,
-                                             const btContactSolverInfo& info,
-                                             btIDebugDraw* debug_drawer) override;
+  /// Solves the step's rows as one LCP and applies the impulses (on top of any already applied).
+  /// False, with nothing applied and the fallback counted, where the assembly does not cover
+  /// the rows or the pivoting fails: the caller then iterates.
+  bool SolveDirect();
 
  private:
   bool Gather();
@@ -73,10 +69,24 @@ class DirectSolver final : public MultiBodyRowSolver {
   int fallbacks_ = 0;
 };
 
+class DirectSolver final : public MultiBodyRowSolver {
+ protected:
+  btScalar solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int num_bodies,
+                                             btPersistentManifold** manifolds, int num_manifolds,
+                                             btTypedConstraint** constraints, int num_constraints,
+                                             const btContactSolverInfo& info,
+                                             btIDebugDraw* debug_drawer) override;
+};
+
+// With set_direct(true) ("hybrid", while the jaws hold a valve) the warm-started solver solves
+// the step's rows directly instead of iterating, Gauss-Seidel being where the direct solve does
+// not apply; the rows' impulses are kept for the warm start all the same.
 class WarmStartedSolver final : public MultiBodyRowSolver {
  public:
   /// Solver iterations run in the last step (summed over its islands).
   int iterations_last_step() const { return iterations_last_step_; }
+  void set_direct(bool direct) { direct_ = direct; }
+  bool direct() const { return direct_; }
 
   void allSolved(const btContactSolverInfo& info, btIDebugDraw* debug_drawer) override;
 
@@ -93,6 +103,11 @@ class WarmStartedSolver final : public MultiBodyRowSolver {
                                 btIDebugDraw* debug_drawer) override;
   btScalar solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int num_bodies,
                                          const btContactSolverInfo& info) override;
+  btScalar solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int num_bodies,
+                                             btPersistentManifold** manifolds, int num_manifolds,
+                                             btTypedConstraint** constraints, int num_constraints,
+                                             const btContactSolverInfo& info,
+                                             btIDebugDraw* debug_drawer) override;
 
  private:
   struct SolvedRow {
@@ -107,6 +122,7 @@ class WarmStartedSolver final : public MultiBodyRowSolver {
   long step_ = 0;
   int iterations_ = 0;
   int iterations_last_step_ = 0;
+  bool direct_ = false;
 };
 
 }  // namespace valvesim

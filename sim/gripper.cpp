@@ -127,6 +127,7 @@ void Gripper::Attach(double t_s, std::vector<Event>* events) {
                                                         btMatrix3x3::getIdentity(), ToBt(R_VL3));
   grasp_->setMaxAppliedImpulse(params_.hold_force_N * dt_s_);
   bw_->world.addMultiBodyConstraint(grasp_.get());
+  bw_->SetClosedChain(true);
   panel_->SetHeld(k, true);
   status_.phase = GripperPhase::kGrasped;
   status_.grasped_valve = k;
@@ -139,6 +140,7 @@ void Gripper::Attach(double t_s, std::vector<Event>* events) {
 void Gripper::Detach(double t_s, std::vector<Event>* events) {
   const int k = status_.grasped_valve;
   bw_->world.removeMultiBodyConstraint(grasp_.get());
+  bw_->SetClosedChain(false);
   grasp_.reset();
   panel_->SetHeld(k, false);
   status_.grasped_valve = -1;

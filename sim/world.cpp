@@ -160,7 +160,7 @@ int World::solver_iterations_last_step() const {
 
 int World::solver_fallbacks() const {
   const BulletWorld& b = impl_->bullet;
-  return b.direct != nullptr ? b.direct->fallbacks() : 0;
+  return b.direct != nullptr ? b.direct->fallbacks() : b.gauss_seidel->fallbacks();
 }
 
 SceneState World::scene_state() const {

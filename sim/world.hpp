@@ -140,11 +140,12 @@ class World {
   /// Whether the camera sees nothing in this step (scenario.camera_occlusions).
   bool camera_occluded() const;
   const ContactStats& contact_stats() const;
-  /// Gauss-Seidel iterations the last step ran with sim.solver "gauss_seidel": <=
+  /// Gauss-Seidel iterations the last step ran with sim.solver "gauss_seidel" or "hybrid": <=
   /// sim.solver_iterations, fewer once the warm-started rows meet the residual threshold
-  /// (sim/constraint_solvers.hpp); 0 with "direct".
+  /// (sim/constraint_solvers.hpp); 0 with "direct", and with "hybrid" while the jaws hold.
   int solver_iterations_last_step() const;
-  /// Steps the direct solver handed to Gauss-Seidel so far (0 with "gauss_seidel").
+  /// Steps the direct solve was wanted on but handed to Gauss-Seidel so far (0 with
+  /// "gauss_seidel").
   int solver_fallbacks() const;
   /// What the camera sees now (true state), for the renderer.
   SceneState scene_state() const;

@@ -29,7 +29,7 @@ inline std::vector<BadInputCase> ScenarioCases() {
       {"PhysicsStepZero", R"({"sim": {"physics_dt_s": 0}})", "/sim/physics_dt_s",
        "expected a number in [1e-05, 0.01]"},
       {"UnknownSolver", R"({"sim": {"solver": "newton"}})", "/sim/solver",
-       "expected one of \"gauss_seidel\", \"direct\""},
+       "expected one of \"hybrid\", \"gauss_seidel\", \"direct\""},
       {"SeedNegative", R"({"seed": -1})", "/seed", "expected a non-negative integer"},
       {"SeedTooLarge", R"({"seed": 18446744073709551616})", "/seed",
        "expected a non-negative integer"},

@@ -1,4 +1,4 @@
-// The two constraint solvers (sim/constraint_solvers.hpp). That an impulse reaches the bodies
+// The constraint solvers (sim/constraint_solvers.hpp). That an impulse reaches the bodies
 // exactly once is checked by the physics tests both must pass (a valve below breakaway stays put,
 // sim/valve_test.cpp; the hover does not drift, sim/vehicle_dynamics_test.cpp); here: what each
 // buys.
@@ -71,6 +71,40 @@ TEST(ConstraintSolver, BothSolversTurnTheGraspedValveAlikeTheDirectOneWithoutFal
   EXPECT_GT(direct.valve_rad, 0.8);
   EXPECT_NEAR(direct.valve_rad, iterative.valve_rad, 1e-3);
   EXPECT_NEAR(direct.wrist_rad, iterative.wrist_rad, 1e-3);
+}
+
+// "hybrid", the default: Gauss-Seidel until the jaws hold, then the closed chain solved directly
+// (no iteration, no fallback), Gauss-Seidel again once they let go.
+TEST(ConstraintSolver, TheHybridSolverSolvesTheGraspedChainDirectlyAndIteratesOtherwise) {
+  EXPECT_EQ(Scenario{}.sim.solver, "hybrid");
+  Scenario s;
+  StartAtNominalGrasp(&s, 1);
+  World w(s);
+  RunFor(&w, 0.05, s.sim.physics_dt_s);
+  EXPECT_GT(w.solver_iterations_last_step(), 0);  // the servos' rows, warm-started
+  w.CloseGripper();
+  RunFor(&w, 1.0, s.sim.physics_dt_s);
+  ASSERT_EQ(w.gripper().phase, GripperPhase::kGrasped);
+  w.SetJointVelocityTargets(ArmJoints(0, 0, 0, 0.3));
+  int most = 0;
+  for (int i = 0; i < 1000; ++i) {
+    w.Step();
+    most = std::max(most, w.solver_iterations_last_step());
+  }
+  EXPECT_EQ(most, 0);
+  EXPECT_EQ(w.solver_fallbacks(), 0);
+  w.OpenGripper();
+  w.SetJointVelocityTargets(ArmJoints::Zero());
+  RunFor(&w, 0.05, s.sim.physics_dt_s);
+  EXPECT_NE(w.gripper().phase, GripperPhase::kGrasped);
+  EXPECT_GT(w.solver_iterations_last_step(), 0);
+
+  // The turn itself is the direct solver's: the chain's rows are solved exactly either way.
+  const Turned hybrid = TurnGrasped("hybrid", 0.3, 3.0);
+  const Turned direct = TurnGrasped("direct", 0.3, 3.0);
+  EXPECT_NEAR(hybrid.valve_rad, direct.valve_rad, 1e-4);
+  EXPECT_NEAR(hybrid.wrist_rad, direct.wrist_rad, 1e-4);
+  EXPECT_EQ(hybrid.fallbacks, 0);
 }
 
 TEST(ConstraintSolver, TheDirectSolverGivesBitIdenticalRunsWithTheHullInContact) {
