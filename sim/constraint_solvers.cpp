@@ -120,20 +120,17 @@ void MultiBodyRowSolver::Apply() {
     AddImpulse(rows_[i], x_[i] - rows_[i]->m_appliedImpulse);
 }
 
-bool MultiBodyRowSolver::SolveDirect() {
-  if (Gather() && Solve()) {
-    Apply();
-    return true;
-  }
-  ++fallbacks_;
-  return false;
-}
-
-btScalar DirectSolver::solveGroupCacheFriendlyIterations(
+btScalar MultiBodyRowSolver::solveGroupCacheFriendlyIterations(
     btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds, int num_manifolds,
     btTypedConstraint** constraints, int num_constraints, const btContactSolverInfo& info,
     btIDebugDraw* debug_drawer) {
-  if (SolveDirect()) return 0;
+  if (WantsDirect()) {
+    if (Gather() && Solve()) {
+      Apply();
+      return 0;
+    }
+    ++fallbacks_;
+  }
   return btMultiBodyConstraintSolver::solveGroupCacheFriendlyIterations(
       bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info,
       debug_drawer);
@@ -180,16 +177,6 @@ btScalar WarmStartedSolver::solveSingleIteration(int iteration, btCollisionObjec
   return btMultiBodyConstraintSolver::solveSingleIteration(iteration, bodies, num_bodies, manifolds,
                                                            num_manifolds, constraints,
                                                            num_constraints, info, debug_drawer);
-}
-
-btScalar WarmStartedSolver::solveGroupCacheFriendlyIterations(
-    btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds, int num_manifolds,
-    btTypedConstraint** constraints, int num_constraints, const btContactSolverInfo& info,
-    btIDebugDraw* debug_drawer) {
-  if (direct_ && SolveDirect()) return 0;
-  return btMultiBodyConstraintSolver::solveGroupCacheFriendlyIterations(
-      bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info,
-      debug_drawer);
 }
 
 btScalar WarmStartedSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bodies,

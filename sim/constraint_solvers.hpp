@@ -50,10 +50,15 @@ class MultiBodyRowSolver : public btMultiBodyConstraintSolver {
   /// velocity increments and the bodies' pending ones (Bullet 3.24 updates the bodies during the
   /// iterations, DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS).
   void AddImpulse(btMultiBodySolverConstraint* r, btScalar impulse);
-  /// Solves the step's rows as one LCP and applies the impulses (on top of any already applied).
-  /// False, with nothing applied and the fallback counted, where the assembly does not cover
-  /// the rows or the pivoting fails: the caller then iterates.
-  bool SolveDirect();
+  /// Whether this step's rows are to be solved directly: then as one LCP, the impulses applied on
+  /// top of any already applied; where the assembly does not cover the rows or the pivoting
+  /// fails, by Bullet's iterations, the fallback counted.
+  virtual bool WantsDirect() const = 0;
+  btScalar solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int num_bodies,
+                                             btPersistentManifold** manifolds, int num_manifolds,
+                                             btTypedConstraint** constraints, int num_constraints,
+                                             const btContactSolverInfo& info,
+                                             btIDebugDraw* debug_drawer) override;
 
  private:
   bool Gather();
@@ -71,11 +76,7 @@ class MultiBodyRowSolver : public btMultiBodyConstraintSolver {
 
 class DirectSolver final : public MultiBodyRowSolver {
  protected:
-  btScalar solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int num_bodies,
-                                             btPersistentManifold** manifolds, int num_manifolds,
-                                             btTypedConstraint** constraints, int num_constraints,
-                                             const btContactSolverInfo& info,
-                                             btIDebugDraw* debug_drawer) override;
+  bool WantsDirect() const override { return true; }
 };
 
 // With set_direct(true) ("hybrid", while the jaws hold a valve) the warm-started solver solves
@@ -86,7 +87,6 @@ class WarmStartedSolver final : public MultiBodyRowSolver {
   /// Solver iterations run in the last step (summed over its islands).
   int iterations_last_step() const { return iterations_last_step_; }
   void set_direct(bool direct) { direct_ = direct; }
-  bool direct() const { return direct_; }
 
   void allSolved(const btContactSolverInfo& info, btIDebugDraw* debug_drawer) override;
 
@@ -103,11 +103,7 @@ class WarmStartedSolver final : public MultiBodyRowSolver {
                                 btIDebugDraw* debug_drawer) override;
   btScalar solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int num_bodies,
                                          const btContactSolverInfo& info) override;
-  btScalar solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int num_bodies,
-                                             btPersistentManifold** manifolds, int num_manifolds,
-                                             btTypedConstraint** constraints, int num_constraints,
-                                             const btContactSolverInfo& info,
-                                             btIDebugDraw* debug_drawer) override;
+  bool WantsDirect() const override { return direct_; }
 
  private:
   struct SolvedRow {

@@ -86,11 +86,7 @@ struct DvlRun {
   static constexpr double kDt = 0.01;
 
   DvlRun(const NavigationParams& nav, std::uint64_t seed)
-      : f([&] {
-          Fixture g;
-          g.nav = nav;
-          return g;
-        }()),
+      : f(nav_test::FixtureWith(nav)),
         ekf(f.nav, f.sensors, f.X_BC),
         p(f.p_WB),
         rng(seed, "dvl_run") {

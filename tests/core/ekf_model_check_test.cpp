@@ -35,11 +35,7 @@ struct CommandedRun {
   double push_s = -1.0;  // 0.3 m/s^2 for 2 s from push_s (none if negative)
 
   CommandedRun(const NavigationParams& nav, std::uint64_t seed)
-      : f([&] {
-          Fixture g;
-          g.nav = nav;
-          return g;
-        }()),
+      : f(nav_test::FixtureWith(nav)),
         ekf(f.nav, f.sensors, f.X_BC),
         p(f.p_WB),
         rng(seed, "commanded_run") {

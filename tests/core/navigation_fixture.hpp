@@ -67,4 +67,11 @@ struct Fixture {
   }
 };
 
+// The fixture with other navigation parameters.
+inline Fixture FixtureWith(const NavigationParams& nav) {
+  Fixture f;
+  f.nav = nav;
+  return f;
+}
+
 }  // namespace valvesim::nav_test
