@@ -229,7 +229,7 @@ void EkfSlam::CheckModel() {
   model_d2_[static_cast<std::size_t>(model_d2_count_ % window)] = last_d2_;
   ++model_d2_count_;
   if (model_d2_count_ < window) return;
-  double sum = 0.0;  // summed afresh (25 terms): no running sum's rounding to carry along
+  double sum = 0.0;  // summed afresh each sample: no running sum's rounding to carry along
   for (const double d2 : model_d2_) sum += d2;
   if (!(sum > gate_model_)) return;
   model_trusted_ = false;
